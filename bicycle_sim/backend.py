@@ -1,0 +1,261 @@
+"""Numerical backends that evaluate and integrate the generated bicycle model.
+
+Two backends implement one algorithm (documented in ``runtime.c``):
+
+* :class:`CompiledBackend` calls the generated C library (fast; the default).
+* :class:`NumpyBackend` runs the generated Python expressions; it is the fallback when no C
+  compiler is available, and, with complex numbers, the complex-step linearisation.
+
+Both work on the integrated state ``y`` = q1, q2, q3, q4, q6, q7, q8, u4, u6, u7 (see
+:mod:`bicycle_sim.names`) and a pitch ``q5`` kept as the Newton warm start.
+"""
+
+import cmath
+import ctypes
+import importlib.util
+import math
+import warnings
+
+import numpy as np
+
+from bicycle_sim import codegen
+
+#: Index in q/u (0-based) of each entry of the integrated state y.
+Y_COORDINATES = (0, 1, 2, 3, 5, 6, 7)
+INDEPENDENT_SPEEDS = (3, 5, 6)
+DEPENDENT_SPEEDS = (0, 1, 2, 4, 7)
+NEWTON_MAX_ITER = 50
+NEWTON_STEP_TOL = 1e-10
+
+_ERRORS = {
+    1: 'the pitch angle that keeps the front wheel on the ground could not be found '
+       '(Newton iteration did not converge; the bicycle may have fallen over)',
+    2: 'the velocity constraints are singular in this configuration',
+    3: 'the reduced mass matrix is singular in this configuration',
+    4: 'the state became non-finite',
+}
+
+
+class IntegrationError(RuntimeError):
+    """The model cannot be evaluated at a state (the state is left at the last good one)."""
+
+    def __init__(self, code, time=None):
+        self.code = code
+        where = '' if time is None else f' at t = {time:.6f} s'
+        super().__init__(f'integration failed{where}: {_ERRORS.get(code, code)}')
+
+
+class CompiledBackend:
+    """The generated C library, loaded with ctypes."""
+
+    name = 'compiled'
+
+    def __init__(self, library_path, parameters):
+        lib = ctypes.CDLL(str(library_path))
+        vp, d, lg = ctypes.c_void_p, ctypes.c_double, ctypes.c_long
+        for fname, args, res in (
+                ('bs_solve_pitch', [vp, vp], ctypes.c_int),
+                ('bs_evaluate', [vp, vp, vp, vp, vp, vp], ctypes.c_int),
+                ('bs_step', [vp, vp, vp, vp, d, lg, vp, vp, vp], ctypes.c_int),
+                ('bs_energy', [vp, vp, vp], d),
+                ('bs_constraints', [vp, vp, vp, vp], None),
+                ('bs_geometry', [vp, vp, vp, vp], None)):
+            func = getattr(lib, fname)
+            func.argtypes, func.restype = args, res
+        self._lib = lib
+        self._p = np.ascontiguousarray(parameters, dtype=float)
+        self._done = np.zeros(1, dtype=np.int64)
+        self.library_path = library_path
+
+    def solve_pitch(self, q):
+        """Solve q[4] in place (q[4] on entry is the initial guess); return an error code."""
+        return self._lib.bs_solve_pitch(self._p.ctypes.data, q.ctypes.data)
+
+    def evaluate(self, y, q, T, accelerations=True):
+        """Return (error code, q, u, u') at y; q[4] on entry is the pitch warm start."""
+        u = np.empty(8)
+        ud = np.empty(8) if accelerations else None
+        err = self._lib.bs_evaluate(self._p.ctypes.data, y.ctypes.data, T.ctypes.data,
+                                    q.ctypes.data, u.ctypes.data,
+                                    None if ud is None else ud.ctypes.data)
+        return err, q, u, ud
+
+    def step(self, y, q5, T, dt, n, q, u):
+        """Advance y and q5 (arrays, in place) by n steps; return (error code, steps done).
+
+        On success q and u receive the consistent coordinates and speeds at the new state.
+        """
+        err = self._lib.bs_step(self._p.ctypes.data, y.ctypes.data, q5.ctypes.data,
+                                T.ctypes.data, dt, n, self._done.ctypes.data,
+                                q.ctypes.data, u.ctypes.data)
+        return err, int(self._done[0])
+
+    def energy(self, q, u):
+        return self._lib.bs_energy(self._p.ctypes.data, q.ctypes.data, u.ctypes.data)
+
+    def residuals(self, q, u):
+        res = np.empty(6)
+        self._lib.bs_constraints(self._p.ctypes.data, q.ctypes.data, u.ctypes.data,
+                                 res.ctypes.data)
+        return res
+
+    def geometry(self, q):
+        P, R = np.empty(21), np.empty(36)
+        self._lib.bs_geometry(self._p.ctypes.data, q.ctypes.data, P.ctypes.data,
+                              R.ctypes.data)
+        return P, R
+
+
+def load_expressions(directory, complex_step=False):
+    """Load the generated Python expressions with real (math) or complex (cmath) functions."""
+    spec = importlib.util.spec_from_file_location(
+        f'bicycle_sim_model_expr_{"complex" if complex_step else "real"}',
+        directory / 'model_expr.py')
+    module = importlib.util.module_from_spec(spec)
+    lib = cmath if complex_step else math
+    module.sin, module.cos, module.sqrt = lib.sin, lib.cos, lib.sqrt
+    spec.loader.exec_module(module)
+    return module
+
+
+class NumpyBackend:
+    """The generated Python expressions; same algorithm and interface as the C runtime.
+
+    With ``complex_step=True`` every function accepts complex states, which gives exact
+    derivatives by complex-step differentiation.
+    """
+
+    name = 'numpy'
+
+    def __init__(self, directory, parameters, complex_step=False):
+        self._ex = load_expressions(directory, complex_step)
+        self._p = [float(v) for v in parameters]
+        self._dtype = complex if complex_step else float
+
+    def solve_pitch(self, q):
+        h = self._ex.holonomic
+        for _ in range(NEWTON_MAX_ITER):
+            f, df = h(self._p, q)[0]
+            if not (np.isfinite(f) and np.isfinite(df)) or df == 0:
+                return 1
+            step = f / df
+            q[4] -= step
+            if abs(step) < NEWTON_STEP_TOL:
+                return 0 if np.isfinite(q[4]) else 1
+        return 1
+
+    def _full_state(self, y, q):
+        q[list(Y_COORDINATES)] = y[:7]
+        err = self.solve_pitch(q)
+        if err:
+            return err, None, None, None
+        A = np.array(self._ex.constraints(self._p, q)[0], dtype=self._dtype).reshape(5, 8)
+        Ad = A[:, DEPENDENT_SPEEDS]
+        try:
+            Bm = -np.linalg.solve(Ad, A[:, INDEPENDENT_SPEEDS])
+        except np.linalg.LinAlgError:
+            return 2, None, None, None
+        u = np.empty(8, dtype=self._dtype)
+        u[list(INDEPENDENT_SPEEDS)] = y[7:]
+        u[list(DEPENDENT_SPEEDS)] = Bm @ y[7:]
+        return 0, u, Ad, Bm
+
+    def _accelerations(self, q, u, T, Ad, Bm):
+        M, F, b = self._ex.dynamics(self._p, q, u, T)
+        M = np.array(M, dtype=self._dtype).reshape(8, 8)
+        M = np.triu(M) + np.triu(M, 1).T
+        F = np.array(F, dtype=self._dtype)
+        b = np.array(b, dtype=self._dtype)
+        c = np.zeros(8, dtype=self._dtype)
+        c[list(DEPENDENT_SPEEDS)] = -np.linalg.solve(Ad, b)
+        Cm = np.zeros((8, 3), dtype=self._dtype)
+        Cm[list(INDEPENDENT_SPEEDS), :] = np.eye(3)
+        Cm[list(DEPENDENT_SPEEDS), :] = Bm
+        try:
+            x = np.linalg.solve(Cm.T @ M @ Cm, Cm.T @ (F - M @ c))
+        except np.linalg.LinAlgError:
+            return 3, None
+        return 0, Cm @ x + c
+
+    def evaluate(self, y, q, T, accelerations=True):
+        """Return (error code, q, u, u') at y; q[4] on entry is the pitch warm start."""
+        err, u, Ad, Bm = self._full_state(y, q)
+        if err or not accelerations:
+            return err, q, u, None
+        err, ud = self._accelerations(q, u, T, Ad, Bm)
+        return err, q, u, ud
+
+    def _derivative(self, y, q, T):
+        err, q, u, ud = self.evaluate(y, q, T)
+        if err:
+            return err, None
+        return 0, np.concatenate([u[list(Y_COORDINATES)], ud[list(INDEPENDENT_SPEEDS)]])
+
+    def step(self, y, q5, T, dt, n, q_out, u_out):
+        """Advance y and q5 (arrays, in place) by n RK4 steps; return (error, steps done).
+
+        On success q_out and u_out receive the consistent coordinates and speeds.
+        """
+        q = np.zeros(8, dtype=self._dtype)
+        for s in range(n):
+            q[4] = q5[0]
+            err, k1 = self._derivative(y, q, T)
+            if not err:
+                err, k2 = self._derivative(y + 0.5 * dt * k1, q, T)
+            if not err:
+                err, k3 = self._derivative(y + 0.5 * dt * k2, q, T)
+            if not err:
+                err, k4 = self._derivative(y + dt * k3, q, T)
+            if err:
+                return err, s
+            yn = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+            q[list(Y_COORDINATES)] = yn[:7]
+            err = self.solve_pitch(q)
+            if err:
+                return err, s
+            if not np.all(np.isfinite(yn)):
+                return 4, s
+            y[:] = yn
+            q5[0] = q[4]
+        err, q, u, _ = self.evaluate(y, q, T, accelerations=False)
+        if not err:
+            q_out[:], u_out[:] = q, u
+        return err, n
+
+    def energy(self, q, u):
+        return self._ex.energy(self._p, q, u)[0][0]
+
+    def residuals(self, q, u):
+        A = np.array(self._ex.constraints(self._p, q)[0]).reshape(5, 8)
+        return np.concatenate([[self._ex.holonomic(self._p, q)[0][0]], A @ u])
+
+    def geometry(self, q):
+        P, R = self._ex.geometry(self._p, q)
+        return np.array(P, dtype=float), np.array(R, dtype=float)
+
+
+_warned_no_compiler = False
+
+
+def load_backend(parameters, backend='auto', verbose=False):
+    """Return a backend for the Moore parameter vector; build the code cache if needed.
+
+    ``backend`` is 'auto' (compiled if a C compiler is available, else NumPy with one
+    warning), 'compiled' or 'numpy'.
+    """
+    global _warned_no_compiler
+    if backend not in ('auto', 'compiled', 'numpy'):
+        raise ValueError(f"backend must be 'auto', 'compiled' or 'numpy', not {backend!r}")
+    if backend == 'numpy':
+        return NumpyBackend(codegen.ensure_expressions(verbose), parameters)
+    compiler = codegen.find_compiler()
+    if compiler is None:
+        if backend == 'compiled':
+            raise RuntimeError('no C compiler found (tried $CC, cc, gcc, clang)')
+        if not _warned_no_compiler:
+            warnings.warn('bicycle_sim: no C compiler found (tried $CC, cc, gcc, clang); '
+                          'using the pure-NumPy model, which is much slower. Install gcc '
+                          'or set CC for the compiled model.', RuntimeWarning, stacklevel=3)
+            _warned_no_compiler = True
+        return NumpyBackend(codegen.ensure_expressions(verbose), parameters)
+    return CompiledBackend(codegen.ensure_library(compiler, verbose), parameters)

@@ -1,0 +1,300 @@
+"""The ROS-free Carvallo-Whipple bicycle simulator (the core every other part builds on)."""
+
+import math
+
+import numpy as np
+
+from bicycle_sim import backend as _backend
+from bicycle_sim import parameters as _parameters
+from bicycle_sim.names import COORDINATE_NAMES, INPUT_NAMES, SPEED_NAMES
+
+# Index constants of Moore's q/u (0-based).
+_X, _Y, _YAW, _ROLL, _PITCH, _REAR, _STEER, _FRONT = range(8)
+_IND = list(_backend.INDEPENDENT_SPEEDS)
+_DEP = list(_backend.DEPENDENT_SPEEDS)
+_YQ = list(_backend.Y_COORDINATES)
+#: Points reported by :meth:`Simulator.points`, in the generated order.
+POINT_NAMES = ('rear_contact', 'rear_wheel_centre', 'rear_frame_mass_centre',
+               'steer_axis_point', 'front_wheel_centre', 'front_frame_mass_centre',
+               'front_contact')
+#: Bodies reported by :meth:`Simulator.body_poses`: (mass centre point, frame).
+BODY_NAMES = ('rear_frame', 'rear_wheel', 'front_frame', 'front_wheel')
+_BODY_POINT = {'rear_frame': 2, 'rear_wheel': 1, 'front_frame': 5, 'front_wheel': 4}
+_BODY_FRAME = {'rear_frame': 0, 'rear_wheel': 1, 'front_frame': 2, 'front_wheel': 3}
+
+
+def _finite(name, value):
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f'{name} must be a real number, got {value!r}') from None
+    if not math.isfinite(value):
+        raise ValueError(f'{name} must be finite, got {value!r}')
+    return value
+
+
+class Simulator:
+    """Fixed-step simulation of the Carvallo-Whipple bicycle with exact constraints.
+
+    Parameters
+    ----------
+    parameters : None, str, path or mapping
+        None for the Meijaard et al. (2007) benchmark bicycle; otherwise a parameter file or
+        mapping accepted by :func:`bicycle_sim.parameters.load_parameters`.
+    dt : float
+        Integration step [s], 0 < dt <= 0.1.
+    backend : {'auto', 'compiled', 'numpy'}
+        'auto' uses the compiled model, or the (slower) NumPy model if there is no C compiler.
+
+    The state is Moore's q1..q8 and u1..u8 (:mod:`bicycle_sim.names` documents every entry).
+    Integration is classic fourth-order Runge-Kutta on the independent states
+    x, y, yaw, roll, rear_wheel, steer, front_wheel, roll_rate, rear_wheel_rate, steer_rate;
+    at every stage the pitch is solved from the holonomic constraint by Newton's method and
+    the dependent speeds from the velocity constraints, so all constraints hold to rounding
+    error at every step.
+    """
+
+    def __init__(self, parameters=None, dt=0.001, backend='auto'):
+        dt = _finite('dt', dt)
+        if not 0.0 < dt <= 0.1:
+            raise ValueError(f'dt must be in (0, 0.1] s, got {dt!r}')
+        self._dt = dt
+        self._parameters = _parameters.load_parameters(parameters)
+        self._p = np.array([self._parameters[k] for k in _parameters.MOORE_PARAMETERS])
+        self._backend = _backend.load_backend(self._p, backend)
+        self._y = np.zeros(10)
+        self._q5 = np.zeros(1)
+        self._T = np.zeros(3)
+        self._time = 0.0
+        self._steps = 0
+        # Pitch of the upright bicycle steered straight ahead: the Newton start for reset().
+        q = np.zeros(8)
+        if self._backend.solve_pitch(q):
+            raise ValueError('the front wheel cannot touch the ground with these parameters')
+        self._nominal_pitch = float(q[4])
+        self.reset()
+
+    # ----------------------------------------------------------------------------------
+    # properties
+
+    @property
+    def dt(self):
+        """Integration step [s]."""
+        return self._dt
+
+    @property
+    def parameters(self):
+        """Moore parameters of the bicycle (a copy), name -> value in SI units."""
+        return dict(self._parameters)
+
+    @property
+    def backend(self):
+        """Name of the numerical backend in use: 'compiled' or 'numpy'."""
+        return self._backend.name
+
+    @property
+    def time(self):
+        """Simulation time [s] since the last reset (steps times dt, no accumulated error)."""
+        return self._time
+
+    @property
+    def steps(self):
+        """Number of steps taken since the last reset."""
+        return self._steps
+
+    @property
+    def q(self):
+        """Coordinates q1..q8 (a copy), consistent with the constraints."""
+        return self._q.copy()
+
+    @property
+    def u(self):
+        """Speeds u1..u8 (a copy), consistent with the constraints."""
+        return self._u.copy()
+
+    @property
+    def state(self):
+        """All coordinates and speeds by name (see :mod:`bicycle_sim.names`)."""
+        return dict(zip(COORDINATE_NAMES + SPEED_NAMES,
+                        map(float, np.concatenate([self._q, self._u]))))
+
+    @property
+    def torques(self):
+        """The torques applied during the last step, by name [N m]."""
+        return dict(zip(INPUT_NAMES, map(float, self._T)))
+
+    @property
+    def speed(self):
+        """Speed of the rear contact point over the ground [m/s]."""
+        return math.hypot(self._u[_X], self._u[_Y])
+
+    # ----------------------------------------------------------------------------------
+    # state
+
+    def reset(self, speed=None, rear_wheel_rate=None, roll=0.0, steer=0.0, roll_rate=0.0,
+              steer_rate=0.0, yaw=0.0, x=0.0, y=0.0):
+        """Set the state and time 0; pitch and the dependent speeds are solved.
+
+        speed [m/s] is the forward speed of the rear contact point along the heading (may be
+        negative), rear_wheel_rate [rad/s] is u6; give at most one (neither: the wheels do not
+        turn).  Angles in rad, rates in rad/s, positions in m.  Raises ValueError for
+        non-finite arguments, both speed and rear_wheel_rate, or a configuration in which the
+        front wheel cannot touch the ground; the previous state is then kept.
+        """
+        if speed is not None and rear_wheel_rate is not None:
+            raise ValueError('give speed or rear_wheel_rate, not both '
+                             f'(got speed={speed!r}, rear_wheel_rate={rear_wheel_rate!r})')
+        values = {name: _finite(name, value) for name, value in (
+            ('roll', roll), ('steer', steer), ('roll_rate', roll_rate),
+            ('steer_rate', steer_rate), ('yaw', yaw), ('x', x), ('y', y))}
+        speed = None if speed is None else _finite('speed', speed)
+        wheel = 0.0 if rear_wheel_rate is None else _finite('rear_wheel_rate', rear_wheel_rate)
+        yv = np.zeros(10)
+        yv[:7] = [values['x'], values['y'], values['yaw'], values['roll'], 0.0,
+                  values['steer'], 0.0]
+        yv[7:] = [values['roll_rate'], wheel, values['steer_rate']]
+        q5 = np.array([self._nominal_pitch])
+        err, q, u = self._consistent(yv, q5)
+        if err:
+            raise ValueError(f'no consistent configuration for roll={roll!r}, '
+                             f'steer={steer!r}: {_backend._ERRORS[err]}')
+        if speed is not None:
+            # The contact speed -rr (u5 + u6) is linear in u6 (u5 depends linearly on u4, u6,
+            # u7): evaluate it at u6 = 0 and u6 = 1 and solve.
+            rr = self._parameters['rr']
+            yv[8] = 0.0
+            _, _, u0 = self._consistent(yv, q5)
+            yv[8] = 1.0
+            _, _, u1 = self._consistent(yv, q5)
+            s0 = -rr * (u0[_PITCH] + u0[_REAR])
+            s1 = -rr * (u1[_PITCH] + u1[_REAR])
+            if s1 == s0:
+                raise ValueError('speed cannot be set in this configuration')
+            yv[8] = (speed - s0) / (s1 - s0)
+            err, q, u = self._consistent(yv, q5)
+        self._y[:] = yv
+        self._q5[:] = q5
+        self._q, self._u = q, u
+        self._T[:] = 0.0
+        self._time = 0.0
+        self._steps = 0
+
+    def _consistent(self, yv, q5):
+        """Return (error, q, u) for the integrated state yv; q5 in/out (warm start)."""
+        q = np.zeros(8)
+        q[_PITCH] = q5[0]
+        err, q, u, _ = self._backend.evaluate(yv, q, self._T, accelerations=False)
+        if not err:
+            q5[0] = q[_PITCH]
+        return err, q, u
+
+    def set_state(self, q, u):
+        """Set the state from full q1..q8 and the independent speeds of u1..u8.
+
+        The dependent entries (q5 and u1, u2, u3, u5, u8) are recomputed from the constraints,
+        q5 starting from the given value.  Time is not changed.
+        """
+        q = np.asarray(q, dtype=float)
+        u = np.asarray(u, dtype=float)
+        if q.shape != (8,) or u.shape != (8,):
+            raise ValueError(f'q and u must have 8 entries, got {q.shape} and {u.shape}')
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(u))):
+            raise ValueError('q and u must be finite')
+        yv = np.concatenate([q[_YQ], u[_IND]])
+        q5 = np.array([q[_PITCH]])
+        err, qc, uc = self._consistent(yv, q5)
+        if err:
+            raise ValueError(f'inconsistent state: {_backend._ERRORS[err]}')
+        self._y[:] = yv
+        self._q5[:] = q5
+        self._q, self._u = qc, uc
+
+    # ----------------------------------------------------------------------------------
+    # stepping
+
+    def _torques(self, roll_torque, rear_wheel_torque, steer_torque):
+        return np.array([_finite('roll_torque', roll_torque),
+                         _finite('rear_wheel_torque', rear_wheel_torque),
+                         _finite('steer_torque', steer_torque)])
+
+    def step(self, n=1, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
+        """Advance n steps of dt with constant torques [N m] (signs: :mod:`bicycle_sim.names`).
+
+        Raises ValueError for n < 1 or non-finite torques (nothing is changed) and
+        :class:`bicycle_sim.backend.IntegrationError` if the model cannot be evaluated (the
+        bicycle has fallen flat or the state diverged); the state is then the last good one.
+        """
+        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+            raise ValueError(f'n must be an integer >= 1, got {n!r}')
+        self._T[:] = self._torques(roll_torque, rear_wheel_torque, steer_torque)
+        err, done = self._backend.step(self._y, self._q5, self._T, self._dt, int(n),
+                                       self._q, self._u)
+        self._steps += done
+        self._time = self._steps * self._dt
+        if err:
+            # q and u were not updated: make them those of the last good state.
+            _, self._q, self._u = self._consistent(self._y, self._q5)
+            raise _backend.IntegrationError(err, self._time)
+
+    # ----------------------------------------------------------------------------------
+    # evaluation
+
+    def accelerations(self, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
+        """Return u1'..u8' at the current state with these torques [N m]."""
+        T = self._torques(roll_torque, rear_wheel_torque, steer_torque)
+        q = self._q.copy()
+        err, _, _, ud = self._backend.evaluate(self._y, q, T)
+        if err:
+            raise _backend.IntegrationError(err, self._time)
+        return ud
+
+    def energy(self):
+        """Total mechanical energy [J]: kinetic energy plus gravitational potential energy.
+
+        The potential is zero with all mass centres at ground level.
+        """
+        return float(self._backend.energy(self._q, self._u))
+
+    def constraint_residuals(self):
+        """Return (|holonomic| [m], max |nonholonomic| [m/s]) at the current state.
+
+        The holonomic residual is the height of the front contact point above the ground; the
+        nonholonomic ones are the velocities of the wheels' material contact points (n1, n2
+        components for both wheels, and the vertical velocity of the front one).
+        """
+        res = self._backend.residuals(self._q, self._u)
+        return abs(float(res[0])), float(np.max(np.abs(res[1:])))
+
+    def points(self):
+        """Positions [m] in N (z down) of the named points (:data:`POINT_NAMES`)."""
+        P, _ = self._backend.geometry(self._q)
+        return dict(zip(POINT_NAMES, P.reshape(7, 3)))
+
+    def body_poses(self):
+        """Return {body: (mass centre [m] in N, rotation matrix N <- body frame)}.
+
+        The rotation matrix's columns are the body frame's unit vectors in N components
+        (C for the rear frame, D rear wheel, E front frame, F front wheel).
+        """
+        P, R = self._backend.geometry(self._q)
+        P, R = P.reshape(7, 3), R.reshape(4, 3, 3)
+        return {b: (P[_BODY_POINT[b]], R[_BODY_FRAME[b]]) for b in BODY_NAMES}
+
+    def eigenvalues(self, speed):
+        """Eigenvalues of the upright roll-steer dynamics at the given speed [m/s].
+
+        The Jacobian of (roll', steer', roll_rate'', steer_rate'') with respect to (roll,
+        steer, roll_rate, steer_rate) at the upright, straight-ahead state is computed by
+        complex-step differentiation of the nonlinear model (exact to rounding error).
+        Returned sorted by real part, then imaginary part.
+        """
+        from bicycle_sim import linear
+        return linear.eigenvalues(self._complex_backend(), self._parameters,
+                                  _finite('speed', speed))
+
+    def _complex_backend(self):
+        if getattr(self, '_cbackend', None) is None:
+            from bicycle_sim import codegen
+            self._cbackend = _backend.NumpyBackend(codegen.ensure_expressions(), self._p,
+                                                   complex_step=True)
+        return self._cbackend

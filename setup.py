@@ -1,0 +1,33 @@
+"""ament_python package definition of bicycle_sim."""
+
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'bicycle_sim'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test', 'benchmarks']),
+    package_data={package_name: ['runtime.c']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config/bicycles', glob('config/bicycles/*.yaml')),
+    ],
+    install_requires=['setuptools'],
+    zip_safe=False,
+    maintainer='bicycle_sim developers',
+    maintainer_email='bicycle_sim@example.org',
+    description='Real-time Carvallo-Whipple bicycle simulator for ROS 2',
+    license='BSD-3-Clause',
+    tests_require=['pytest'],
+    entry_points={
+        'console_scripts': [
+            'bicycle_sim = bicycle_sim.cli:main',
+            'bicycle_sim_node = bicycle_sim.node:main',
+        ],
+    },
+)
