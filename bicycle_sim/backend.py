@@ -59,12 +59,15 @@ class CompiledBackend:
                 ('bs_step', [vp, vp, vp, vp, d, lg, vp, vp, vp], ctypes.c_int),
                 ('bs_energy', [vp, vp, vp], d),
                 ('bs_constraints', [vp, vp, vp, vp], None),
-                ('bs_geometry', [vp, vp, vp, vp], None)):
+                ('bs_geometry', [vp, vp, vp, vp], None),
+                ('bs_repeat', [ctypes.c_int, vp, vp, vp, lg], ctypes.c_int)):
             func = getattr(lib, fname)
             func.argtypes, func.restype = args, res
         self._lib = lib
         self._p = np.ascontiguousarray(parameters, dtype=float)
         self._done = np.zeros(1, dtype=np.int64)
+        self._done_ptr = self._done.ctypes.data
+        self._p_ptr = self._p.ctypes.data
         self.library_path = library_path
 
     def solve_pitch(self, q):
@@ -80,14 +83,18 @@ class CompiledBackend:
                                     None if ud is None else ud.ctypes.data)
         return err, q, u, ud
 
-    def step(self, y, q5, T, dt, n, q, u):
-        """Advance y and q5 (arrays, in place) by n steps; return (error code, steps done).
+    def bind(self, y, q5, T, q, u):
+        """Bind the state arrays that :meth:`step` advances in place (see NumpyBackend)."""
+        self._bound = (y, q5, T, q, u)   # keeps them alive while their addresses are used
+        self._step_args = tuple(a.ctypes.data for a in (y, q5, T))
+        self._step_out = (self._done_ptr, q.ctypes.data, u.ctypes.data)
 
-        On success q and u receive the consistent coordinates and speeds at the new state.
+    def step(self, dt, n):
+        """Advance the bound y, q5 by n steps; return (error code, steps done).
+
+        On success the bound q and u receive the consistent coordinates and speeds.
         """
-        err = self._lib.bs_step(self._p.ctypes.data, y.ctypes.data, q5.ctypes.data,
-                                T.ctypes.data, dt, n, self._done.ctypes.data,
-                                q.ctypes.data, u.ctypes.data)
+        err = self._lib.bs_step(self._p_ptr, *self._step_args, dt, n, *self._step_out)
         return err, int(self._done[0])
 
     def energy(self, q, u):
@@ -104,6 +111,11 @@ class CompiledBackend:
         self._lib.bs_geometry(self._p.ctypes.data, q.ctypes.data, P.ctypes.data,
                               R.ctypes.data)
         return P, R
+
+
+    def repeat(self, what, y, T, n):
+        """Benchmark helper: evaluate n times the expressions (0) or the derivative (1)."""
+        return self._lib.bs_repeat(what, self._p.ctypes.data, y.ctypes.data, T.ctypes.data, n)
 
 
 def load_expressions(directory, complex_step=False):
@@ -191,11 +203,17 @@ class NumpyBackend:
             return err, None
         return 0, np.concatenate([u[list(Y_COORDINATES)], ud[list(INDEPENDENT_SPEEDS)]])
 
-    def step(self, y, q5, T, dt, n, q_out, u_out):
-        """Advance y and q5 (arrays, in place) by n RK4 steps; return (error, steps done).
+    def bind(self, y, q5, T, q, u):
+        """Bind the state arrays that :meth:`step` advances in place.
 
-        On success q_out and u_out receive the consistent coordinates and speeds.
+        y: integrated state (10), q5: pitch (1), T: torques (3); q, u (8 each) receive the
+        consistent coordinates and speeds after a successful step.
         """
+        self._bound = (y, q5, T, q, u)
+
+    def step(self, dt, n):
+        """Advance the bound y, q5 by n RK4 steps; return (error code, steps done)."""
+        y, q5, T, q_out, u_out = self._bound
         q = np.zeros(8, dtype=self._dtype)
         for s in range(n):
             q[4] = q5[0]

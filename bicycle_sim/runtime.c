@@ -298,3 +298,39 @@ void bs_geometry(const double *p, const double *q, double *P, double *R)
 {
     expr_geometry(p, q, P, R);
 }
+
+/*
+ * For benchmarks/bench_core.py: evaluate n times either the generated expressions one
+ * state derivative needs (what = 0: dynamics, constraints and one holonomic evaluation) or
+ * the whole derivative (what = 1: plus pitch by Newton, dependent speeds and projection).
+ */
+/* Outputs of bs_repeat live at file scope so that the compiler cannot drop the work. */
+static double bench_out[NQ * NQ + NQ + ND + ND * NQ + 2 + NY];
+
+int bs_repeat(int what, const double *p, const double *y, const double *T, long n)
+{
+    double q[NQ] = {0}, u[NQ] = {0}, yv[NY];
+    double *M = bench_out, *F = M + NQ * NQ, *b = F + NQ, *A = b + ND, *h = A + ND * NQ;
+    double *dy = h + 2;
+    int err = 0;
+    memcpy(yv, y, sizeof yv);
+    for (int i = 0; i < 7; ++i)
+        q[YQ[i]] = y[i];
+    for (int k = 0; k < NQ; ++k)
+        u[k] = 0.1 * (k + 1);
+    q[4] = 0.3;
+    bs_solve_pitch(p, q);
+    for (long s = 0; s < n && !err; ++s) {
+        /* A different state every time (the roll changes by 1e-12 rad a call). */
+        q[3] += 1e-12;
+        yv[3] += 1e-12;
+        if (what == 0) {
+            expr_holonomic(p, q, h);
+            expr_constraints(p, q, A);
+            expr_dynamics(p, q, u, T, M, F, b);
+        } else {
+            err = derivative(p, yv, T, q, dy);
+        }
+    }
+    return err;
+}

@@ -62,9 +62,14 @@ class Simulator:
         self._parameters = _parameters.load_parameters(parameters)
         self._p = np.array([self._parameters[k] for k in _parameters.MOORE_PARAMETERS])
         self._backend = _backend.load_backend(self._p, backend)
+        # The state lives in these arrays, which are never reallocated: the backend is bound
+        # to them and steps them in place.
         self._y = np.zeros(10)
         self._q5 = np.zeros(1)
         self._T = np.zeros(3)
+        self._q = np.zeros(8)
+        self._u = np.zeros(8)
+        self._backend.bind(self._y, self._q5, self._T, self._q, self._u)
         self._time = 0.0
         self._steps = 0
         # Pitch of the upright bicycle steered straight ahead: the Newton start for reset().
@@ -174,7 +179,7 @@ class Simulator:
             err, q, u = self._consistent(yv, q5)
         self._y[:] = yv
         self._q5[:] = q5
-        self._q, self._u = q, u
+        self._q[:], self._u[:] = q, u
         self._T[:] = 0.0
         self._time = 0.0
         self._steps = 0
@@ -207,15 +212,22 @@ class Simulator:
             raise ValueError(f'inconsistent state: {_backend._ERRORS[err]}')
         self._y[:] = yv
         self._q5[:] = q5
-        self._q, self._u = qc, uc
+        self._q[:], self._u[:] = qc, uc
 
     # ----------------------------------------------------------------------------------
     # stepping
 
-    def _torques(self, roll_torque, rear_wheel_torque, steer_torque):
-        return np.array([_finite('roll_torque', roll_torque),
-                         _finite('rear_wheel_torque', rear_wheel_torque),
-                         _finite('steer_torque', steer_torque)])
+    @staticmethod
+    def _torques(roll_torque, rear_wheel_torque, steer_torque):
+        try:   # fast path for the usual case (step() is called at up to tens of kHz)
+            values = (float(roll_torque), float(rear_wheel_torque), float(steer_torque))
+            if math.isfinite(values[0] + values[1] + values[2]):
+                return values
+        except (TypeError, ValueError):
+            pass
+        return (_finite('roll_torque', roll_torque),
+                _finite('rear_wheel_torque', rear_wheel_torque),
+                _finite('steer_torque', steer_torque))
 
     def step(self, n=1, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
         """Advance n steps of dt with constant torques [N m] (signs: :mod:`bicycle_sim.names`).
@@ -224,16 +236,19 @@ class Simulator:
         :class:`bicycle_sim.backend.IntegrationError` if the model cannot be evaluated (the
         bicycle has fallen flat or the state diverged); the state is then the last good one.
         """
-        if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        if n.__class__ is not int and (isinstance(n, bool)
+                                       or not isinstance(n, (int, np.integer))):
+            raise ValueError(f'n must be an integer >= 1, got {n!r}')
+        if n < 1:
             raise ValueError(f'n must be an integer >= 1, got {n!r}')
         self._T[:] = self._torques(roll_torque, rear_wheel_torque, steer_torque)
-        err, done = self._backend.step(self._y, self._q5, self._T, self._dt, int(n),
-                                       self._q, self._u)
+        err, done = self._backend.step(self._dt, n)
         self._steps += done
         self._time = self._steps * self._dt
         if err:
             # q and u were not updated: make them those of the last good state.
-            _, self._q, self._u = self._consistent(self._y, self._q5)
+            _, q, u = self._consistent(self._y, self._q5)
+            self._q[:], self._u[:] = q, u
             raise _backend.IntegrationError(err, self._time)
 
     # ----------------------------------------------------------------------------------
@@ -241,7 +256,7 @@ class Simulator:
 
     def accelerations(self, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
         """Return u1'..u8' at the current state with these torques [N m]."""
-        T = self._torques(roll_torque, rear_wheel_torque, steer_torque)
+        T = np.array(self._torques(roll_torque, rear_wheel_torque, steer_torque))
         q = self._q.copy()
         err, _, _, ud = self._backend.evaluate(self._y, q, T)
         if err:
