@@ -7,7 +7,9 @@ Tolerances (stated once here, used below):
 - seed state derivative: 5e-9 relative (the seed prints 9 significant digits);
 - constraint residuals: below 1e-12 (m, m/s) after every step;
 - energy, torque-free, 20 s at 4.6 m/s, dt = 1 ms: relative drift below 1e-11;
-- rear contact position vs the integral of the rolling contact velocity: 1e-9 m.
+- rear contact position vs the integral of the rolling contact velocity: 1e-9 m;
+- small-amplitude nonlinear response vs the benchmark's canonical linear model: 1e-7 of the
+  current amplitude (the nonlinearity at amplitudes of 1e-5..1e-4 is 1e-10..4e-9 of it).
 """
 
 import math
@@ -17,6 +19,7 @@ import pytest
 
 from bicycle_sim import Simulator
 from bicycle_sim.linear import critical_speeds
+import reference_values as ref
 from reference_values import (CAPSIZE_SPEED, SEED_DERIVATIVE, SEED_STATE_ORDER,
                               TABLE2_EIGENVALUES, WEAVE_SPEED)
 
@@ -43,6 +46,27 @@ def test_weave_and_capsize_speeds(sim):
     speeds = critical_speeds(sim.eigenvalues)
     assert abs(speeds['weave_speed'] - WEAVE_SPEED) < 1e-8
     assert abs(speeds['capsize_speed'] - CAPSIZE_SPEED) < 1e-8
+
+
+@pytest.mark.parametrize('speed', [2.0, 4.6, 8.0])
+def test_small_motions_follow_the_benchmark_linear_model(speed):
+    """The nonlinear simulation against exp(A t) of Meijaard's M, C1, K0, K2 matrices."""
+    from scipy.linalg import expm
+    M, C1, K0, K2 = (np.array(m) for m in (ref.M, ref.C1, ref.K0, ref.K2))
+    g = 9.81
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((2, 2)), np.eye(2)],
+                  [-Minv @ (g * K0 + speed**2 * K2), -Minv @ (speed * C1)]])
+    eps = 1e-5
+    x0 = np.array([0.0, 0.0, eps, -0.5 * eps])
+    sim = Simulator()
+    sim.reset(speed=speed, roll_rate=x0[2], steer_rate=x0[3])
+    for t in (0.25, 0.5, 1.0, 1.5):
+        sim.step(int(round(t / sim.dt)) - sim.steps)
+        linear = expm(A * t) @ x0
+        ours = np.array([sim.q[ROLL], sim.q[STEER], sim.u[3], sim.u[6]])
+        assert np.max(np.abs(ours - linear)) < 1e-7 * np.max(np.abs(linear)), t
+        assert np.max(np.abs(linear)) > 0.05 * eps   # the motion is not trivially small
 
 
 def test_state_derivative_matches_seed(sim):
