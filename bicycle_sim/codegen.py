@@ -33,6 +33,8 @@ PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
 RUNTIME_SOURCE = PACKAGE_DIR / 'runtime.c'
 #: Files whose contents define the generated code.
 _KEY_SOURCES = (PACKAGE_DIR / 'model.py', pathlib.Path(__file__).resolve(), RUNTIME_SOURCE)
+#: Version of the model's formulation (recorded in runs); bump with any change of meaning.
+MODEL_VERSION = 1
 CFLAGS = ('-O2', '-fPIC', '-shared', '-std=c99', '-fno-math-errno')
 
 def cache_root():
@@ -68,7 +70,7 @@ def _compiler_identity(compiler):
 
 def model_key():
     """Key of the generated expressions: sources, sympy version and Python version."""
-    digest = hashlib.sha256()
+    digest = hashlib.sha256(str(MODEL_VERSION).encode())
     for path in _KEY_SOURCES:
         digest.update(path.read_bytes())
     # The generated code reads the parameters in this order.

@@ -33,9 +33,6 @@ import sympy.physics.mechanics as me
 
 from bicycle_sim.parameters import MOORE_PARAMETERS
 
-# Bump when the derivation changes in a way that its source text does not show.
-MODEL_VERSION = 1
-
 #: Names of the eight coordinates and speeds in Moore's numbering (index i is q{i+1}).
 COORDINATES = ('q1', 'q2', 'q3', 'q4', 'q5', 'q6', 'q7', 'q8')
 SPEEDS = ('u1', 'u2', 'u3', 'u4', 'u5', 'u6', 'u7', 'u8')

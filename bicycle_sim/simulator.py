@@ -263,21 +263,35 @@ class Simulator:
             raise _backend.IntegrationError(err, self._time)
         return ud
 
-    def energy(self):
+    def _given_state(self, q, u):
+        if q is None and u is None:
+            return self._q, self._u
+        q = np.ascontiguousarray(q, dtype=float)
+        u = np.ascontiguousarray(u, dtype=float)
+        if q.shape != (8,) or u.shape != (8,):
+            raise ValueError(f'q and u must have 8 entries, got {q.shape} and {u.shape}')
+        return q, u
+
+    def energy(self, q=None, u=None):
         """Total mechanical energy [J]: kinetic energy plus gravitational potential energy.
 
-        The potential is zero with all mass centres at ground level.
+        The potential is zero with all mass centres at ground level.  Evaluated at the
+        current state, or at the given q1..q8, u1..u8 (taken as they are, not made
+        consistent).
         """
-        return float(self._backend.energy(self._q, self._u))
+        q, u = self._given_state(q, u)
+        return float(self._backend.energy(q, u))
 
-    def constraint_residuals(self):
-        """Return (|holonomic| [m], max |nonholonomic| [m/s]) at the current state.
+    def constraint_residuals(self, q=None, u=None):
+        """Return (|holonomic| [m], max |nonholonomic| [m/s]) at the current or given state.
 
         The holonomic residual is the height of the front contact point above the ground; the
         nonholonomic ones are the velocities of the wheels' material contact points (n1, n2
-        components for both wheels, and the vertical velocity of the front one).
+        components for both wheels, and the vertical velocity of the front one).  Given q, u
+        are taken as they are (e.g. to check a recorded state).
         """
-        res = self._backend.residuals(self._q, self._u)
+        q, u = self._given_state(q, u)
+        res = self._backend.residuals(q, u)
         return abs(float(res[0])), float(np.max(np.abs(res[1:])))
 
     def points(self):

@@ -1,0 +1,201 @@
+"""What a recorded run holds besides its messages, and loading a run back (ROS-free).
+
+A run file (written by the node with ``record:=...`` or by ``bicycle_sim simulate --output``)
+carries these MCAP metadata records, enough to reproduce the run from the file alone:
+
+``bicycle_sim``
+    ``format_version``, ``package_version``, ``model_version``, ``model_key`` (the generated
+    code's cache key), ``backend``, ``source`` (``node`` or ``simulate``), ``dt`` [s].
+``bicycle_sim.bicycle``
+    The Moore parameters of the bicycle, name -> value (``repr`` of the float, exact).
+``bicycle_sim.parameters``
+    The run's settings (node parameters), name -> JSON value.
+``bicycle_sim.initial_state``
+    ``q`` and ``u`` (JSON lists, Moore's q1..q8, u1..u8 after the reset) and ``clock_ns``
+    (the simulation clock at the reset).
+
+:func:`load_run` gives the recorded series as NumPy arrays (in the model's conventions, the
+mapping of :mod:`bicycle_sim.ros_conventions` undone) and as a pandas DataFrame.
+"""
+
+import json
+import math
+import pathlib
+from typing import Dict, List, NamedTuple, Optional
+
+import numpy as np
+
+from bicycle_sim import recording, ros_conventions as rc
+
+FORMAT_VERSION = '1'
+COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
+#: Topics a run must have for analysis and replay (relative names; any namespace).
+REQUIRED_TOPICS = ('state',)
+
+
+class RunError(ValueError):
+    """A file is not a usable run; the message says which file and what is missing."""
+
+
+def run_metadata(sim, settings, source, clock_ns=0):
+    """The metadata records (see the module docstring) for a run starting now from ``sim``."""
+    from bicycle_sim import codegen
+    return {
+        'bicycle_sim': {'format_version': FORMAT_VERSION, 'package_version': _version(),
+                        'model_version': str(codegen.MODEL_VERSION),
+                        'model_key': codegen.model_key(),
+                        'backend': sim.backend, 'source': source, 'dt': repr(sim.dt)},
+        'bicycle_sim.bicycle': {k: repr(float(v)) for k, v in sim.parameters.items()},
+        'bicycle_sim.parameters': {k: json.dumps(v) for k, v in settings.items()},
+        'bicycle_sim.initial_state': {'q': json.dumps(sim.q.tolist()),
+                                      'u': json.dumps(sim.u.tolist()),
+                                      'clock_ns': str(int(clock_ns))},
+    }
+
+
+def _version():
+    try:
+        import importlib.metadata
+        return importlib.metadata.version('bicycle_sim')
+    except Exception:   # noqa: B902 - not installed (running from the source tree)
+        return 'unknown'
+
+
+class Series(NamedTuple):
+    """A scalar time series: time [s] (the message stamps) and values."""
+
+    time: np.ndarray
+    values: np.ndarray
+
+
+class Run(NamedTuple):
+    """A run loaded from an MCAP file; every array is in SI units and the model's signs."""
+
+    path: pathlib.Path
+    complete: bool            # False: the file was not closed (crash); see note
+    note: str
+    namespace: str            # the topics' common prefix, '' or '/name'
+    info: Dict[str, str]      # the 'bicycle_sim' record ({} for files of other tools)
+    bicycle: Dict[str, float]  # Moore parameters ({} if not recorded)
+    settings: Dict[str, object]
+    initial_q: Optional[np.ndarray]
+    initial_u: Optional[np.ndarray]
+    initial_clock_ns: int
+    time: np.ndarray          # state stamps [s]
+    q: np.ndarray             # (n, 8) Moore q1..q8
+    u: np.ndarray             # (n, 8) Moore u1..u8
+    efforts: np.ndarray       # (n, 2) applied (T6, T7) from joint_states, Moore signs
+    commands: Dict[str, Series]   # received commands by topic name, ROS signs, receive time
+    fallen: List[float]       # stamps [s] at which `fallen` became true
+    topics: Dict[str, str]
+    message_counts: Dict[str, int]
+
+    def dataframe(self):
+        """The state series as a pandas DataFrame indexed by time [s] (model names)."""
+        import pandas as pd
+        from bicycle_sim.names import COORDINATE_NAMES, SPEED_NAMES
+        data = {name: self.q[:, i] for i, name in enumerate(COORDINATE_NAMES)}
+        data |= {name: self.u[:, i] for i, name in enumerate(SPEED_NAMES)}
+        if len(self.efforts) == len(self.time):
+            data['rear_wheel_torque'] = self.efforts[:, 0]
+            data['steer_torque'] = self.efforts[:, 1]
+        return pd.DataFrame(data, index=pd.Index(self.time, name='time'))
+
+
+def _stamp_s(header):
+    return header.stamp.sec + header.stamp.nanosec * 1e-9
+
+
+def _namespace(topics):
+    for name in topics:
+        if name.endswith('/state'):
+            return name[:-len('/state')]
+    return None
+
+
+def load_run(path) -> Run:
+    """Load a recorded run; raises RunError if the file lacks what a run needs."""
+    try:
+        contents = recording.read_mcap(path)
+    except recording.RecordingError as exc:
+        raise RunError(str(exc)) from None
+    ns = _namespace(contents.topics)
+    if ns is None:
+        raise RunError(f'{contents.path}: not a bicycle_sim run: no state topic among '
+                       f'{sorted(contents.topics) or "no topics"}')
+    expected = {f'{ns}/state': 'sensor_msgs/msg/JointState'}
+    for topic, msgtype in expected.items():
+        if contents.topics.get(topic) != msgtype:
+            raise RunError(f'{contents.path}: topic {topic} has type '
+                           f'{contents.topics.get(topic)!r}, expected {msgtype}')
+    signs = np.array([rc.STATE_SIGNS[n] for n in rc.STATE_NAMES])
+    times, qs, us, efforts, fallen = [], [], [], [], []
+    commands = {name: ([], []) for name in COMMAND_TOPICS}
+    counts: Dict[str, int] = {}
+    for m in contents.messages:
+        counts[m.topic] = counts.get(m.topic, 0) + 1
+        rel = m.topic[len(ns) + 1:] if m.topic.startswith(ns + '/') else m.topic
+        msg = m.message
+        if rel == 'state':
+            order = [list(msg.name).index(n) for n in rc.STATE_NAMES]
+            times.append(_stamp_s(msg.header))
+            qs.append(np.asarray(msg.position)[order] * signs)
+            us.append(np.asarray(msg.velocity)[order] * signs)
+        elif rel == 'joint_states':
+            e = list(msg.effort)
+            efforts.append((-e[0], -e[1]))   # ROS efforts are (-T6, -T7, 0)
+        elif rel in commands:
+            commands[rel][0].append(m.log_time * 1e-9)
+            commands[rel][1].append(msg.data)
+        elif rel == 'fallen' and msg.data:
+            fallen.append(m.log_time * 1e-9)
+    meta = contents.metadata
+    info = meta.get('bicycle_sim', {})
+    init = meta.get('bicycle_sim.initial_state', {})
+    return Run(
+        path=contents.path, complete=contents.complete, note=contents.note, namespace=ns,
+        info=info,
+        bicycle={k: float(v) for k, v in meta.get('bicycle_sim.bicycle', {}).items()},
+        settings={k: json.loads(v) for k, v in meta.get('bicycle_sim.parameters', {}).items()},
+        initial_q=np.array(json.loads(init['q'])) if 'q' in init else None,
+        initial_u=np.array(json.loads(init['u'])) if 'u' in init else None,
+        initial_clock_ns=int(init.get('clock_ns', 0)),
+        time=np.array(times), q=np.array(qs).reshape(-1, 8), u=np.array(us).reshape(-1, 8),
+        efforts=np.array(efforts).reshape(-1, 2),
+        commands={k: Series(np.array(t), np.array(v)) for k, (t, v) in commands.items()},
+        fallen=fallen, topics=contents.topics, message_counts=counts)
+
+
+def speed(run):
+    """Ground speed [m/s] of the rear contact point at each state sample."""
+    return np.hypot(run.u[:, 0], run.u[:, 1])
+
+
+def distance(run):
+    """Distance [m] travelled by the rear contact point (sum of straight segments)."""
+    if len(run.q) < 2:
+        return 0.0
+    return float(np.sum(np.hypot(np.diff(run.q[:, 0]), np.diff(run.q[:, 1]))))
+
+
+def fall_time(run):
+    """Stamp [s] of the first fall, from the `fallen` topic or |roll| > fall_angle."""
+    candidates = list(run.fallen)
+    angle = run.settings.get('fall_angle')
+    if angle is not None and len(run.q):
+        beyond = np.nonzero(np.abs(run.q[:, 3]) > float(angle))[0]
+        if len(beyond):
+            candidates.append(float(run.time[beyond[0]]))
+    return min(candidates) if candidates else None
+
+
+def torque_free(run):
+    """True if no non-zero torque was commanded or applied during the run."""
+    applied = len(run.efforts) == 0 or not np.any(run.efforts)
+    commanded = all(not np.any(s.values) for s in run.commands.values())
+    return applied and commanded
+
+
+def finite_or_none(x):
+    """x as a float, or None where it is not finite (for JSON)."""
+    return float(x) if x is not None and math.isfinite(x) else None

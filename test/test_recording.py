@@ -1,0 +1,159 @@
+"""MCAP recording (ROS-free): rosbag2 layout, independent readers, crash safety."""
+
+import shutil
+import time
+
+import pytest
+from mcap_ros2._dynamic import serialize_dynamic
+
+from bicycle_sim import recording
+
+
+def _encoder(msgtype):
+    return serialize_dynamic(msgtype, recording.message_definition(msgtype))[msgtype]
+
+
+def test_message_definition_has_every_nested_type_in_rosbag2_layout():
+    text = recording.message_definition('nav_msgs/msg/Odometry')
+    blocks = text.split('=' * 80 + '\n')
+    assert blocks[0].rstrip().endswith('geometry_msgs/TwistWithCovariance twist')
+    names = [b.splitlines()[0] for b in blocks[1:]]
+    assert sorted(names) == sorted(f'MSG: {t}' for t in (
+        'std_msgs/msg/Header', 'builtin_interfaces/msg/Time',
+        'geometry_msgs/msg/PoseWithCovariance', 'geometry_msgs/msg/Pose',
+        'geometry_msgs/msg/Point', 'geometry_msgs/msg/Quaternion',
+        'geometry_msgs/msg/TwistWithCovariance', 'geometry_msgs/msg/Twist',
+        'geometry_msgs/msg/Vector3'))
+    # An independent parser (rosbags) accepts every block and finds the same fields.
+    from rosbags.typesys import get_types_from_msg
+    types = get_types_from_msg(blocks[0], 'nav_msgs/msg/Odometry')
+    assert [f[0] for f in types['nav_msgs/msg/Odometry'][1]] == \
+        ['header', 'child_frame_id', 'pose', 'twist']
+
+
+def test_marker_array_definition_resolves_relative_names():
+    text = recording.message_definition('visualization_msgs/msg/MarkerArray')
+    assert 'MSG: visualization_msgs/msg/Marker' in text
+    assert 'MSG: geometry_msgs/msg/Pose' in text and 'MSG: std_msgs/msg/ColorRGBA' in text
+    # constants (e.g. ARROW=0) are not mistaken for field types
+    assert 'MSG: visualization_msgs/msg/ARROW' not in text
+
+
+def test_unknown_type_is_a_clear_error():
+    with pytest.raises(recording.RecordingError, match='no .msg file for nosuch_msgs/msg/X'):
+        recording.message_definition('nosuch_msgs/msg/X')
+    with pytest.raises(recording.RecordingError, match='not a ROS message type name'):
+        recording.message_definition('Float64')
+
+
+def _record(path, n=500, flush_period=1.0):
+    enc = _encoder('std_msgs/msg/Float64')
+    rec = recording.McapRecorder(path, metadata={'bicycle_sim': {'source': 'test'}},
+                                 flush_period=flush_period)
+    rec.add_topic('/steer_torque', 'std_msgs/msg/Float64',
+                  recording.qos_profile(depth=10))
+    rec.add_topic('/fallen', 'std_msgs/msg/Bool',
+                  recording.qos_profile(depth=1, durability='transient_local'))
+    for i in range(n):
+        rec.write('/steer_torque', enc({'data': i * 0.5}), 1_000_000_000 + i * 10_000_000)
+    return rec
+
+
+def test_round_trip_with_three_independent_readers(tmp_path):
+    path = tmp_path / 'run.mcap'
+    rec = _record(path)
+    rec.write('/fallen', _encoder('std_msgs/msg/Bool')({'data': True}), 6_000_000_000)
+    rec.close()
+
+    ours = recording.read_mcap(path)
+    assert ours.complete and ours.profile == 'ros2'
+    assert ours.topics == {'/steer_torque': 'std_msgs/msg/Float64',
+                           '/fallen': 'std_msgs/msg/Bool'}
+    values = [m.message.data for m in ours.messages if m.topic == '/steer_torque']
+    assert values == [i * 0.5 for i in range(500)]
+    assert ours.metadata['bicycle_sim'] == {'source': 'test'}
+
+    # mcap + mcap-ros2-support, using the summary
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+    with open(path, 'rb') as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        summary = reader.get_summary()
+        assert summary.statistics.message_count == 501
+        assert {c.topic: c.message_encoding for c in summary.channels.values()} == \
+            {'/steer_torque': 'cdr', '/fallen': 'cdr'}
+        assert {s.encoding for s in summary.schemas.values()} == {'ros2msg'}
+        times = [m.log_time for _, _, m, _ in reader.iter_decoded_messages('/steer_torque')]
+        assert times == sorted(times) and len(times) == 500
+        meta = {m.name: m.metadata for m in reader.iter_metadata()}
+    import yaml
+    bag = yaml.safe_load(meta['rosbag2']['serialized_metadata'])
+    assert bag['version'] == 9 and bag['storage_identifier'] == 'mcap'
+    assert bag['message_count'] == 501
+    counts = {t['topic_metadata']['name']: t['message_count']
+              for t in bag['topics_with_message_count']}
+    assert counts == {'/steer_torque': 500, '/fallen': 1}
+
+    # rosbags: a separate implementation of rosbag2, MCAP and CDR; QoS parseable
+    from rosbags.highlevel import AnyReader
+    from rosbags.interfaces import QosDurability
+    with AnyReader([path]) as reader:
+        conns = {c.topic: c for c in reader.connections}
+        assert conns['/fallen'].ext.offered_qos_profiles[0].durability == \
+            QosDurability.TRANSIENT_LOCAL
+        got = [reader.deserialize(raw, c.msgtype).data
+               for c, _, raw in reader.messages(connections=[conns['/steer_torque']])]
+    assert got == values
+
+
+def test_a_killed_recording_keeps_all_but_the_last_second(tmp_path):
+    """Copy the file while the recorder is still open: what a SIGKILL would leave."""
+    path = tmp_path / 'run.mcap'
+    rec = _record(path, n=200, flush_period=0.2)
+    time.sleep(0.6)   # more than the flush period: the first batch is on disk
+    enc = _encoder('std_msgs/msg/Float64')
+    for i in range(200, 300):
+        rec.write('/steer_torque', enc({'data': i * 0.5}), 1_000_000_000 + i * 10_000_000)
+    crashed = tmp_path / 'crashed.mcap'
+    shutil.copy(path, crashed)
+    rec.close()
+    contents = recording.read_mcap(crashed)
+    assert not contents.complete and contents.note.startswith('truncated')
+    values = [m.message.data for m in contents.messages]
+    assert values[:200] == [i * 0.5 for i in range(200)]
+
+
+def test_truncated_last_chunk_is_tolerated(tmp_path):
+    path = tmp_path / 'run.mcap'
+    rec = _record(path, n=300, flush_period=0.05)
+    time.sleep(0.2)
+    rec.close()
+    data = path.read_bytes()
+    cut = tmp_path / 'cut.mcap'
+    cut.write_bytes(data[:int(len(data) * 0.7)])
+    contents = recording.read_mcap(cut)
+    assert not contents.complete and 'truncated' in contents.note
+    assert len(contents.messages) <= 300
+
+
+def test_reader_rejects_what_is_not_mcap(tmp_path):
+    with pytest.raises(recording.RecordingError, match='no such file'):
+        recording.read_mcap(tmp_path / 'missing.mcap')
+    bad = tmp_path / 'bad.mcap'
+    bad.write_text('hello')
+    with pytest.raises(recording.RecordingError, match='not an MCAP file'):
+        recording.read_mcap(bad)
+
+
+def test_recorder_refuses_bad_paths_and_unknown_topics(tmp_path):
+    with pytest.raises(recording.RecordingError, match='must end in .mcap'):
+        recording.McapRecorder(tmp_path / 'run.bag')
+    with pytest.raises(recording.RecordingError, match='directory does not exist'):
+        recording.McapRecorder(tmp_path / 'nope' / 'run.mcap')
+    path = tmp_path / 'run.mcap'
+    rec = recording.McapRecorder(path)
+    with pytest.raises(recording.RecordingError, match="topic '/x' was not added"):
+        rec.write('/x', b'', 0)
+    rec.close()
+    with pytest.raises(recording.RecordingError, match='cannot create'):
+        recording.McapRecorder(path)   # never overwrites a recording
