@@ -28,6 +28,7 @@ setup(
         'console_scripts': [
             'bicycle_sim = bicycle_sim.cli:main',
             'bicycle_sim_node = bicycle_sim.node:main',
+            'balance_controller = bicycle_sim.controller_node:main',
         ],
     },
 )

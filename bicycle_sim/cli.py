@@ -1,4 +1,4 @@
-"""The ``bicycle_sim`` command: ``generate`` and ``simulate`` (headless).
+"""The ``bicycle_sim`` command: generate, simulate, analyze, replay, play, eig.
 
 The verbs only parse arguments and delegate to plain functions that tests call directly.
 """
@@ -129,6 +129,49 @@ def _cmd_simulate(args):
     return 0
 
 
+def _load_run(path):
+    from bicycle_sim import runs
+    return runs.load_run(path)
+
+
+def _cmd_analyze(args):
+    import json
+
+    from bicycle_sim import analysis
+    run = _load_run(args.path)
+    summary = analysis.summarize(run)
+    if args.csv:
+        analysis.write_csv(run, args.csv)
+    if args.plots:
+        analysis.plot(run, args.plots)
+    if args.json:
+        print(json.dumps(summary, indent=2))
+    else:
+        print(analysis.format_summary(summary))
+        if args.plots:
+            print(f'plots written to {args.plots}')
+    return 0
+
+
+def _cmd_replay(args):
+    import json
+
+    from bicycle_sim import replay
+    result = replay.replay(_load_run(args.path))
+    if args.json:
+        print(json.dumps(result, indent=2))
+    else:
+        print(f"replayed {result['duration_s']:.3f} s with {result['commands_applied']} "
+              f"commands: largest deviation from the {result['samples_compared']} recorded "
+              f"states {result['max_state_deviation']:.3e}")
+    return 0
+
+
+def _cmd_play(args):
+    from bicycle_sim import play
+    return play.main(args.play_args)
+
+
 def build_parser():
     """Return the argument parser of the ``bicycle_sim`` command."""
     parser = argparse.ArgumentParser(prog='bicycle_sim', description=__doc__.splitlines()[0])
@@ -148,16 +191,33 @@ def build_parser():
     sim.add_argument('--fall-angle', type=positive_float, default=math.pi / 4,
                      help='|roll| beyond this ends the run as a fall [rad] (pi/4)')
     sim.set_defaults(func=_cmd_simulate)
+    ana = sub.add_parser('analyze', help='summary, plots and CSV of a recorded run')
+    ana.add_argument('path', help='RUN.mcap')
+    ana.add_argument('--plots', metavar='DIR', help='write states.png, torques.png, track.png')
+    ana.add_argument('--csv', metavar='FILE', help='write the state series as CSV')
+    ana.add_argument('--json', action='store_true', help='print the summary as JSON')
+    ana.set_defaults(func=_cmd_analyze)
+    rep = sub.add_parser('replay', help='re-simulate a recorded run and compare')
+    rep.add_argument('path', help='RUN.mcap')
+    rep.add_argument('--json', action='store_true', help='print the result as JSON')
+    rep.set_defaults(func=_cmd_replay)
+    ply = sub.add_parser('play', help='republish a recording on its topics (needs rclpy)',
+                         add_help=False)
+    ply.add_argument('play_args', nargs=argparse.REMAINDER)
+    ply.set_defaults(func=_cmd_play)
+    from bicycle_sim import stability
+    stability.add_eig_parser(sub)
     return parser
 
 
 def main(argv=None):
     """Entry point of the ``bicycle_sim`` console script."""
     from bicycle_sim.parameters import ParameterError
+    from bicycle_sim.recording import RecordingError
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
-    except (ParameterError, ValueError, FileNotFoundError) as exc:
+    except (ParameterError, RecordingError, ValueError, FileNotFoundError) as exc:
         print(f'bicycle_sim {args.command}: error: {exc}', file=sys.stderr)
         return 2
 

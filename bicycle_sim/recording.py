@@ -324,7 +324,7 @@ class McapRecorder:
 
 
 class RecordedMessage(NamedTuple):
-    """One message read back: topic, type, times [ns] and the decoded message object."""
+    """One message read back: topic, type, times [ns] and the decoded message (or CDR bytes)."""
 
     topic: str
     msgtype: str
@@ -356,6 +356,7 @@ def _records(path) -> Iterator:
 def read_mcap(path, decode=True) -> RecordingContents:
     """Read an MCAP file written by this project (or any ros2-profile MCAP).
 
+    With decode=False the messages are left as their CDR bytes.
     Files without a summary (a crashed recording) are read up to the last complete record;
     ``complete`` is then False and ``note`` says where the file ended.
     """
@@ -395,7 +396,7 @@ def read_mcap(path, decode=True) -> RecordingContents:
             elif isinstance(rec, r.Message):
                 channel = channels[rec.channel_id]
                 schema = schemas[channel.schema_id]
-                msg = None
+                msg = bytes(rec.data)
                 if decode:
                     dec = decoders.get(schema.id)
                     if dec is None:

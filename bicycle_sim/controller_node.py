@@ -1,0 +1,294 @@
+"""The ROS 2 node ``balance_controller``: keeps the simulated bicycle upright at a target speed.
+
+A thin layer over :mod:`bicycle_sim.control` (the gain design and the control law, ROS-free);
+sign conversions come from :mod:`bicycle_sim.ros_conventions`.  All names are relative, so it
+runs in the namespace of the bicycle it controls.
+
+Subscription
+    ``state`` (sensor_msgs/JointState)  the simulator's coordinates and rates by name, ROS
+        signs (``bicycle_sim.node``).  The control law runs once per message (the simulator's
+        ``publish_rate_hz``, 100 Hz by default: keep it at 50 Hz or more) and publishes at
+        once; the speed loop's integral advances by the difference of the message stamps
+        (simulation time), so the controller follows any ``real_time_factor`` without
+        ``/clock``.
+
+Publications (``std_msgs/msg/Float64``, N m, REP-103 signs)
+    ``steer_torque``       positive steers left: the scheduled LQR steer law.
+    ``rear_wheel_torque``  positive drives forward: the PI speed loop on ``target_speed``.
+
+    If no ``state`` message arrives for ``state_timeout`` seconds (wall clock) the node
+    publishes zero torques every ``state_timeout / 5`` seconds, clears the speed integral and
+    warns (throttled) until messages come back; before the first message it does the same
+    but only logs once that it is waiting.
+
+Parameters: :data:`PARAMETERS` (``ros2 param describe`` gives units and ranges).  The gains
+are designed at start-up on the exact linearisation of the ``bicycle`` parameter file, which
+must be the one the simulator runs.
+"""
+
+import math
+import sys
+import time
+
+from rcl_interfaces.msg import SetParametersResult
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile
+from rclpy.task import Future
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Float64
+
+from bicycle_sim import ParameterError, Simulator
+from bicycle_sim import control
+from bicycle_sim import ros_conventions as rc
+from bicycle_sim.node import ParameterSpec, StartupError, parameter_descriptor, resolve_bicycle
+
+NODE_NAME = 'balance_controller'
+_THROTTLE = 2.0   # s between repeated warnings
+#: A stamp gap longer than this [s] (a pause, a reset) does not advance the speed integral.
+MAX_INTEGRATION_STEP = 0.1
+_W = control.DEFAULT_WEIGHTS
+
+#: Every parameter of the node.
+PARAMETERS = (
+    ParameterSpec('target_speed', 4.6, 'Forward speed [m/s] the rear wheel torque holds.',
+                  (0.0, 30.0)),
+    ParameterSpec('max_steer_torque', 15.0, 'steer_torque commands are limited to +/- this '
+                  '[N m].', (0.01, 1000.0)),
+    ParameterSpec('max_rear_wheel_torque', 30.0, 'rear_wheel_torque commands are limited to '
+                  '+/- this [N m].', (0.01, 1000.0)),
+    ParameterSpec('speed_bandwidth', 1.0, 'Both poles of the PI speed loop are placed at '
+                  '-speed_bandwidth [rad/s] (gains from the model\'s d(speed\')/d(torque)).',
+                  (0.01, 20.0), read_only=True),
+    ParameterSpec('state_timeout', 0.5, 'No state message for this long [s, wall clock]: '
+                  'publish zero torques and warn.', (0.01, 60.0)),
+    ParameterSpec('bicycle', 'benchmark', 'Bicycle parameter file the gains are designed for '
+                  '(a path, or a name shipped in share/bicycle_sim/config/bicycles); must be '
+                  'the simulator\'s.', read_only=True),
+    ParameterSpec('schedule_min_speed', 0.5, 'Lowest LQR design speed [m/s]; below it the '
+                  'gains of this speed are used.', (0.05, 50.0), read_only=True),
+    ParameterSpec('schedule_max_speed', 12.0, 'Highest LQR design speed [m/s]; above it the '
+                  'gains of this speed are used.', (0.1, 50.0), read_only=True),
+    ParameterSpec('schedule_step', 0.25, 'Spacing of the LQR design speeds [m/s]; gains are '
+                  'interpolated linearly in between.', (0.01, 10.0), read_only=True),
+    ParameterSpec('bryson_roll', _W.roll, 'LQR weight (Bryson): acceptable roll [rad].',
+                  (1e-4, 10.0), read_only=True),
+    ParameterSpec('bryson_steer', _W.steer, 'LQR weight (Bryson): acceptable steer [rad].',
+                  (1e-4, 10.0), read_only=True),
+    ParameterSpec('bryson_roll_rate', _W.roll_rate, 'LQR weight (Bryson): acceptable roll '
+                  'rate [rad/s].', (1e-4, 100.0), read_only=True),
+    ParameterSpec('bryson_steer_rate', _W.steer_rate, 'LQR weight (Bryson): acceptable steer '
+                  'rate [rad/s].', (1e-4, 100.0), read_only=True),
+    ParameterSpec('bryson_steer_torque', _W.steer_torque, 'LQR weight (Bryson): acceptable '
+                  'steer torque [N m].', (1e-4, 1000.0), read_only=True),
+    ParameterSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
+                  '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+)
+_SPECS = {spec.name: spec for spec in PARAMETERS}
+#: State entries the control law reads.
+_NEEDED = ('x', 'y', 'yaw', 'roll', 'steer')
+
+
+def schedule_speeds(lowest, highest, step):
+    """Design speeds [m/s] from ``lowest`` to ``highest`` (included) in steps of ``step``."""
+    if not highest > lowest:
+        raise ValueError(f'schedule_max_speed ({highest!r}) must exceed schedule_min_speed '
+                         f'({lowest!r})')
+    n = int(math.floor((highest - lowest) / step + 1e-9))
+    speeds = [lowest + i * step for i in range(n + 1)]
+    if highest - speeds[-1] > 1e-9:
+        speeds.append(highest)
+    return speeds
+
+
+class BalanceControllerNode(Node):
+    """The balance_controller node (see the module docstring for its interface)."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        for spec in PARAMETERS:
+            try:
+                self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
+            except ParameterException as exc:
+                raise StartupError(f'parameter {spec.name}: {exc}') from None
+        p = {spec.name: self.get_parameter(spec.name).value for spec in PARAMETERS}
+        try:
+            path = resolve_bicycle(p['bicycle'])
+            weights = control.BrysonWeights(
+                roll=p['bryson_roll'], steer=p['bryson_steer'],
+                roll_rate=p['bryson_roll_rate'], steer_rate=p['bryson_steer_rate'],
+                steer_torque=p['bryson_steer_torque'])
+            speeds = schedule_speeds(p['schedule_min_speed'], p['schedule_max_speed'],
+                                     p['schedule_step'])
+            start = time.perf_counter()
+            self._controller = control.controller_for(
+                sim=Simulator(path), target_speed=p['target_speed'], weights=weights,
+                speeds=speeds, speed_bandwidth=p['speed_bandwidth'],
+                max_steer_torque=p['max_steer_torque'],
+                max_rear_wheel_torque=p['max_rear_wheel_torque'])
+            design_time = time.perf_counter() - start
+        except ParameterError as exc:
+            raise StartupError(f'invalid bicycle file {p["bicycle"]!r}: {exc}') from None
+        except (ValueError, OSError) as exc:
+            raise StartupError(str(exc)) from None
+        self._state_timeout = p['state_timeout']
+        self._index = None          # name -> index in the state message, cached
+        self._names = None
+        self._last_stamp_ns = None  # of the previous state message (simulation time)
+        self._last_arrival = time.monotonic()
+        self._stale = False
+        self._received = 0
+
+        qos = QoSProfile(depth=10)
+        self._pub_steer = self.create_publisher(Float64, 'steer_torque', qos)
+        self._pub_rear = self.create_publisher(Float64, 'rear_wheel_torque', qos)
+        self._steer_msg, self._rear_msg = Float64(), Float64()
+        self.create_subscription(JointState, 'state', self._on_state, qos)
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._watchdog = self.create_timer(max(0.01, self._state_timeout / 5.0),
+                                           self._check_state, clock=steady)
+        #: Done when the node should stop (``duration`` elapsed); main() spins until then.
+        self.finished = Future()
+        if p['duration'] > 0.0:
+            self._duration_timer = self.create_timer(p['duration'], self._on_duration,
+                                                     clock=steady)
+        schedule = self._controller.schedule
+        gains = self._controller.speed_gains
+        self.get_logger().info(
+            f'bicycle {path}: LQR steer gains at {len(schedule.speeds)} speeds '
+            f'{schedule.speeds[0]:g}..{schedule.speeds[-1]:g} m/s (designed in '
+            f'{design_time:.2f} s), speed loop kp = {gains.kp:.3g} N m/(m/s), '
+            f'ki = {gains.ki:.3g} N m/m; target_speed {p["target_speed"]:g} m/s')
+
+    # --------------------------------------------------------------------------------------
+    # callbacks
+
+    def _lookup(self, names):
+        index = {name: i for i, name in enumerate(names)}
+        missing = [name for name in _NEEDED if name not in index]
+        if missing:
+            raise ValueError(f'state message lacks {", ".join(missing)}')
+        return index
+
+    def _on_state(self, msg):
+        if msg.name != self._names:
+            try:
+                self._index = self._lookup(msg.name)
+            except ValueError as exc:
+                self.get_logger().warn(f'{exc}; ignored', throttle_duration_sec=_THROTTLE)
+                return
+            self._names = list(msg.name)
+        i = self._index
+        try:
+            pos = [msg.position[i[name]] for name in _NEEDED]
+            vel = [msg.velocity[i[name]] for name in _NEEDED]
+        except IndexError:
+            self.get_logger().warn('state message with too few positions or velocities; '
+                                   'ignored', throttle_duration_sec=_THROTTLE)
+            return
+        values = pos + vel
+        if not all(math.isfinite(v) for v in values):
+            self.get_logger().warn('non-finite state message ignored',
+                                   throttle_duration_sec=_THROTTLE)
+            return
+        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        dt = 0.0
+        if self._last_stamp_ns is not None:
+            dt = (stamp_ns - self._last_stamp_ns) * 1e-9
+            if not 0.0 < dt <= MAX_INTEGRATION_STEP:
+                dt = 0.0
+        self._last_stamp_ns = stamp_ns
+        self._last_arrival = time.monotonic()
+        self._received += 1
+        if self._stale:
+            self._stale = False
+            self.get_logger().info('state messages are arriving again' if self._received > 1
+                                   else 'state messages are arriving')
+
+        x, y, yaw, roll, steer = pos
+        x_rate, y_rate, _, roll_rate, steer_rate = vel
+        sign = rc.STATE_SIGNS   # ROS value = sign * model value (and back)
+        speed = control.forward_speed(x_rate, y_rate, yaw)
+        t7, t6 = self._controller.update(
+            sign['roll'] * roll, sign['steer'] * steer, sign['roll'] * roll_rate,
+            sign['steer'] * steer_rate, speed, dt)
+        _, rear_cmd, steer_cmd = rc.commands_from_torques(0.0, t6, t7)
+        self._publish(steer_cmd, rear_cmd)
+
+    def _publish(self, steer_cmd, rear_cmd):
+        self._steer_msg.data = float(steer_cmd)
+        self._rear_msg.data = float(rear_cmd)
+        self._pub_steer.publish(self._steer_msg)
+        self._pub_rear.publish(self._rear_msg)
+
+    def _check_state(self):
+        silent = time.monotonic() - self._last_arrival
+        if silent <= self._state_timeout:
+            return
+        if not self._stale:
+            self._stale = True
+            self._controller.reset()
+            self._last_stamp_ns = None
+        self._publish(0.0, 0.0)
+        # Two call sites: rclpy throttles each separately.
+        if self._received == 0:   # waiting for the simulator is normal: say so once
+            self.get_logger().info('waiting for state messages; publishing zero torques',
+                                   once=True)
+        else:
+            self.get_logger().warn(f'no state message for {silent:.1f} s (state_timeout '
+                                   f'{self._state_timeout:g} s): publishing zero torques',
+                                   throttle_duration_sec=_THROTTLE)
+
+    def _on_duration(self):
+        self._duration_timer.cancel()
+        self.get_logger().info('duration elapsed, stopping')
+        if not self.finished.done():
+            self.finished.set_result(True)
+
+    def _validate_parameters(self, parameters):
+        """Refuse a live update the control law rejects (types, ranges: checked by rclpy)."""
+        problems = []
+        for param in parameters:
+            if param.name not in _SPECS:
+                continue
+            if isinstance(param.value, float) and not math.isfinite(param.value):
+                problems.append(f'{param.name} must be finite, got {param.value!r}')
+        if problems:
+            return SetParametersResult(successful=False, reason='; '.join(problems))
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters):
+        for param in parameters:
+            if param.name in ('target_speed', 'max_steer_torque', 'max_rear_wheel_torque'):
+                self._controller.configure(**{param.name: param.value})
+            elif param.name == 'state_timeout':
+                self._state_timeout = float(param.value)
+
+
+def main(args=None):
+    """Run the node until SIGINT, SIGTERM or ``duration``; return the exit status."""
+    rclpy.init(args=args)
+    node = None
+    status = 0
+    try:
+        node = BalanceControllerNode()
+        rclpy.spin_until_future_complete(node, node.finished)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except StartupError as exc:
+        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
+        status = 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,152 @@
+"""``bicycle_sim play``: republish a recording with its timing, for machines without rosbag2.
+
+Messages are published as the recorded CDR bytes (no decoding) on their recorded topics and
+types, with the offered QoS of the recording (reliability, durability, depth), spaced by their
+recorded log times divided by ``rate``.  With ``--clock``, /clock carries the recorded time
+(every message's log time, and at least every 10 ms of recorded time), so nodes with
+use_sim_time follow the recording.  ``--loop`` starts over at the end.
+"""
+
+import importlib
+import threading
+import time
+
+from bicycle_sim import recording
+
+CLOCK_PERIOD_NS = 10_000_000
+
+
+def message_class(msgtype):
+    """The Python class of a ROS message type name ('pkg/msg/Type')."""
+    pkg, kind, name = msgtype.split('/')
+    try:
+        return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
+    except (ImportError, AttributeError):
+        raise recording.RecordingError(f'message type {msgtype} is not installed') from None
+
+
+def qos_from_yaml(text):
+    """An rclpy QoSProfile from rosbag2's offered_qos_profiles YAML (first profile)."""
+    import yaml
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+    profiles = yaml.safe_load(text) if text else None
+    p = profiles[0] if profiles else {}
+
+    def policy(enum, value, default):
+        if isinstance(value, int):
+            return enum(value)
+        return getattr(enum, str(value).upper(), default) if value else default
+    return QoSProfile(
+        depth=int(p.get('depth', 10)) or 10,
+        history=policy(HistoryPolicy, p.get('history'), HistoryPolicy.KEEP_LAST),
+        reliability=policy(ReliabilityPolicy, p.get('reliability'), ReliabilityPolicy.RELIABLE),
+        durability=policy(DurabilityPolicy, p.get('durability'), DurabilityPolicy.VOLATILE))
+
+
+def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None):
+    """Publish the recording at path from ``node``; return the number of messages published.
+
+    topics: only these (absolute names); stop: a threading.Event that ends playback.
+    """
+    from builtin_interfaces.msg import Time
+    from rosgraph_msgs.msg import Clock
+
+    contents = recording.read_mcap(path, decode=False)
+    wanted = set(topics) if topics else set(contents.topics)
+    unknown = wanted - set(contents.topics)
+    if unknown:
+        raise recording.RecordingError(
+            f'{path}: no topic {", ".join(sorted(unknown))} in the recording (it has '
+            f'{", ".join(sorted(contents.topics))})')
+    messages = [m for m in contents.messages if m.topic in wanted and m.topic != '/clock']
+    if not messages:
+        raise recording.RecordingError(f'{path}: no messages to play')
+    publishers = {topic: node.create_publisher(message_class(contents.topics[topic]), topic,
+                                               qos_from_yaml(contents.qos.get(topic)))
+                  for topic in {m.topic for m in messages}}
+    clock_pub = node.create_publisher(Clock, '/clock', 10) if clock else None
+    stop = stop or threading.Event()
+    published = 0
+    while not stop.is_set():
+        start_wall = time.monotonic()
+        t0 = messages[0].log_time
+        next_clock = t0
+        for topic, _, log_time, _, data in messages:
+            due = start_wall + (log_time - t0) * 1e-9 / rate
+            while clock_pub is not None and next_clock < log_time and not stop.is_set():
+                _sleep_until(start_wall + (next_clock - t0) * 1e-9 / rate, stop)
+                clock_pub.publish(Clock(clock=Time(sec=next_clock // 1_000_000_000,
+                                                   nanosec=next_clock % 1_000_000_000)))
+                next_clock += CLOCK_PERIOD_NS
+            if _sleep_until(due, stop):
+                return published
+            if clock_pub is not None:
+                clock_pub.publish(Clock(clock=Time(sec=log_time // 1_000_000_000,
+                                                   nanosec=log_time % 1_000_000_000)))
+                next_clock = log_time + CLOCK_PERIOD_NS
+            publishers[topic].publish(data)
+            published += 1
+        if not loop:
+            break
+    return published
+
+
+def _sleep_until(deadline, stop):
+    """Sleep until the monotonic deadline; True if stop was set meanwhile."""
+    remaining = deadline - time.monotonic()
+    if remaining > 0:
+        return stop.wait(remaining)
+    return stop.is_set()
+
+
+def main(argv=None):
+    """``bicycle_sim play RUN.mcap [--rate X] [--clock] [--loop] [--topics ...]``."""
+    import argparse
+    import sys
+
+    from bicycle_sim.cli import positive_float
+    parser = argparse.ArgumentParser(prog='bicycle_sim play', description=__doc__.splitlines()[0])
+    parser.add_argument('path')
+    parser.add_argument('--rate', type=positive_float, default=1.0,
+                        help='playback speed factor (1: recorded timing)')
+    parser.add_argument('--clock', action='store_true', help='publish /clock')
+    parser.add_argument('--loop', action='store_true', help='start over at the end')
+    parser.add_argument('--topics', nargs='+', help='only these topics (absolute names)')
+    args = parser.parse_args(argv)
+    try:   # validate the file before starting ROS
+        recording.read_mcap(args.path, decode=False)
+    except recording.RecordingError as exc:
+        print(f'bicycle_sim play: error: {exc}', file=sys.stderr)
+        return 2
+
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    rclpy.init()
+    node = rclpy.create_node('bicycle_sim_play')
+    stop = threading.Event()
+    result = {}
+
+    def run():
+        try:
+            result['n'] = play(node, args.path, args.rate, args.clock, args.loop, args.topics,
+                               stop)
+        except recording.RecordingError as exc:
+            result['error'] = str(exc)
+        finally:
+            stop.set()
+    thread = threading.Thread(target=run, daemon=True)
+    thread.start()
+    try:
+        while not stop.is_set():
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        stop.set()
+    finally:
+        thread.join(timeout=2.0)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    if 'error' in result:
+        print(f'bicycle_sim play: error: {result["error"]}', file=sys.stderr)
+        return 2
+    print(f'published {result.get("n", 0)} messages')
+    return 0

@@ -1,0 +1,327 @@
+"""End to end: the simulator node and the balance controller as separate processes over DDS.
+
+Each scenario runs in its own namespace on a ROS domain chosen for this test run, with
+discovery limited to localhost.  The simulator runs at ``REAL_TIME_FACTOR`` times real time
+(the controller needs no clock: it reacts to every ``state`` message and integrates with their
+stamps).  Controlled runs: start both nodes, pause the simulator, wait until the controller
+answers, reset the simulator to its initial conditions (its clock continues, so t = 0 is the
+stamp at the reset), resume and record ``state`` for 30 s of simulation time.  Uncontrolled
+runs: the simulator alone, as fast as possible, until ``fallen``.
+
+Bounds (issue 5): |roll| < 5 deg for t >= 5 s and |speed - target| < 0.1 m/s for t >= 10 s of
+the 30 s run; without the controller the bicycle falls (|roll| > fall_angle = 45 deg) in 30 s.
+"""
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import pytest
+
+rclpy = pytest.importorskip('rclpy')
+
+from rclpy.executors import SingleThreadedExecutor  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Bool, Float64  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+
+pytestmark = pytest.mark.slow
+
+SPEEDS = (2.0, 3.0, 8.0)
+REAL_TIME_FACTOR = 3.0
+RUN = 30.0                       # s of simulation time
+ROLL_BOUND = math.radians(5.0)
+DOMAIN_ID = 1 + os.getpid() % 100   # Fast DDS: 0..232 valid; keep clear of the default 0
+STARTUP_TIMEOUT = 30.0           # s (wall) for a node to come up
+
+
+@pytest.fixture(scope='module')
+def ros():
+    """An rclpy context on this run's domain with an observer node spinning in a thread."""
+    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
+    os.environ['ROS_DOMAIN_ID'] = str(DOMAIN_ID)
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    context = rclpy.context.Context()
+    rclpy.init(context=context, domain_id=DOMAIN_ID,
+               signal_handler_options=SignalHandlerOptions.NO)
+    node = rclpy.create_node('e2e_observer', context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    thread = threading.Thread(target=executor.spin, daemon=True)
+    thread.start()
+    yield node
+    executor.shutdown()
+    node.destroy_node()
+    rclpy.try_shutdown(context=context)
+    thread.join(timeout=5.0)
+    for key, value in saved.items():
+        if value is None:
+            os.environ.pop(key, None)
+        else:
+            os.environ[key] = value
+
+
+class Recorder:
+    """Subscriptions of one scenario's namespace: state samples, fallen, torque commands."""
+
+    def __init__(self, node, namespace):
+        self.node = node
+        self.lock = threading.Lock()
+        self.samples = []        # (stamp [s], roll [rad], forward speed [m/s], roll_rate)
+        self.fallen = None
+        self.steer_commands = []
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self.subscriptions = [
+            node.create_subscription(JointState, f'{namespace}/state', self._on_state, 100),
+            node.create_subscription(Bool, f'{namespace}/fallen', self._on_fallen, latched),
+            node.create_subscription(Float64, f'{namespace}/steer_torque',
+                                     self._on_steer, 100),
+        ]
+        self.pause = node.create_client(SetBool, f'{namespace}/pause')
+        self.reset = node.create_client(Trigger, f'{namespace}/reset')
+
+    def _on_state(self, msg):
+        i = {name: k for k, name in enumerate(msg.name)}
+        yaw = msg.position[i['yaw']]
+        speed = (msg.velocity[i['x']] * math.cos(yaw) + msg.velocity[i['y']] * math.sin(yaw))
+        stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        with self.lock:
+            self.samples.append((stamp, msg.position[i['roll']], speed,
+                                 msg.velocity[i['roll']]))
+
+    def _on_fallen(self, msg):
+        with self.lock:
+            self.fallen = msg.data
+
+    def _on_steer(self, msg):
+        with self.lock:
+            self.steer_commands.append(msg.data)
+
+    def call(self, client, request, timeout=10.0):
+        if not client.wait_for_service(timeout_sec=STARTUP_TIMEOUT):
+            raise TimeoutError(f'service {client.srv_name} not available')
+        future = client.call_async(request)
+        deadline = time.monotonic() + timeout
+        while not future.done():
+            if time.monotonic() > deadline:
+                raise TimeoutError(f'service {client.srv_name} did not answer')
+            time.sleep(0.01)
+        return future.result()
+
+    def wait_for(self, predicate, timeout, what):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            with self.lock:
+                if predicate():
+                    return
+            time.sleep(0.02)
+        raise TimeoutError(f'timed out waiting for {what}')
+
+    def close(self):
+        for sub in self.subscriptions:
+            self.node.destroy_subscription(sub)
+        self.node.destroy_client(self.pause)
+        self.node.destroy_client(self.reset)
+
+
+class Processes:
+    """Child processes of one scenario, their output in files; stopped with SIGINT."""
+
+    def __init__(self, directory):
+        self.directory = directory
+        self.children = []
+
+    def start(self, name, module, namespace, **parameters):
+        args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={namespace}']
+        for key, value in parameters.items():
+            args += ['-p', f'{key}:={value}']
+        env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN_ID),
+                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+        log = open(self.directory / f'{name}.log', 'w')
+        self.children.append((name, subprocess.Popen(args, env=env, stdout=log,
+                                                     stderr=subprocess.STDOUT), log))
+
+    def stop(self):
+        for _, child, _ in self.children:
+            if child.poll() is None:
+                child.send_signal(signal.SIGINT)
+        for _, child, log in self.children:
+            try:
+                child.wait(timeout=10.0)
+            except subprocess.TimeoutExpired:
+                child.kill()
+                child.wait()
+            log.close()
+
+    def logs(self):
+        return '\n'.join(f'--- {name} (exit {child.returncode}) ---\n'
+                         + (self.directory / f'{name}.log').read_text()
+                         for name, child, _ in self.children)
+
+
+def _namespace(kind, speed):
+    return f'/e2e_{os.getpid()}_{kind}_{int(round(10 * speed))}'
+
+
+@pytest.mark.parametrize('speed', SPEEDS)
+def test_controller_keeps_the_bicycle_upright_over_dds(ros, tmp_path, speed):
+    namespace = _namespace('controlled', speed)
+    recorder = Recorder(ros, namespace)
+    processes = Processes(tmp_path)
+    try:
+        processes.start('bicycle_sim', 'bicycle_sim.node', namespace, initial_speed=speed,
+                        initial_roll_rate=0.5, real_time_factor=REAL_TIME_FACTOR)
+        processes.start('balance_controller', 'bicycle_sim.controller_node', namespace,
+                        target_speed=speed)
+        assert recorder.call(recorder.pause, SetBool.Request(data=True)).success
+        # The controller answers the (frozen) state messages.
+        recorder.wait_for(lambda: len(recorder.steer_commands) >= 10, STARTUP_TIMEOUT,
+                          'steer_torque commands from the controller')
+        with recorder.lock:
+            start = len(recorder.samples)
+        assert recorder.call(recorder.reset, Trigger.Request()).success
+
+        def reset_seen():
+            return any(abs(s[1]) < 1e-12 and abs(s[3] - 0.5) < 1e-12
+                       for s in recorder.samples[start:])
+
+        # Paused after the reset: the initial conditions, the stamp frozen at the reset time.
+        recorder.wait_for(reset_seen, 5.0, 'the initial state after the reset')
+        recorder.wait_for(lambda: recorder.fallen is False, 5.0, 'fallen = false')
+        with recorder.lock:
+            start = len(recorder.samples)
+            t0 = recorder.samples[-1][0]
+        assert recorder.call(recorder.pause, SetBool.Request(data=False)).success
+        recorder.wait_for(lambda: recorder.samples[-1][0] >= t0 + RUN or recorder.fallen,
+                          RUN / REAL_TIME_FACTOR * 3 + 10, f'{RUN} s of simulation')
+        with recorder.lock:
+            samples = [s for s in recorder.samples[start:] if s[0] >= t0]
+            fallen = recorder.fallen
+    finally:
+        processes.stop()
+        recorder.close()
+    logs = processes.logs()
+    assert not fallen, logs
+    t = [s[0] - t0 for s in samples]
+    assert t[-1] >= RUN - 0.02
+    assert len(samples) > 0.9 * RUN * 100, f'only {len(samples)} state messages'
+    late_roll = max(abs(s[1]) for s, ts in zip(samples, t) if ts >= 5.0)
+    late_speed = max(abs(s[2] - speed) for s, ts in zip(samples, t) if ts >= 10.0)
+    assert late_roll < ROLL_BOUND, (math.degrees(late_roll), logs)
+    assert late_speed < 0.1, (late_speed, logs)
+    # The controller acted: the initial roll rate was removed within the first 5 s.
+    assert max(abs(s[3]) for s, ts in zip(samples, t) if ts >= 5.0) < 0.05
+
+
+@pytest.mark.parametrize('speed', SPEEDS)
+def test_without_the_controller_the_bicycle_falls(ros, tmp_path, speed):
+    namespace = _namespace('uncontrolled', speed)
+    recorder = Recorder(ros, namespace)
+    processes = Processes(tmp_path)
+    try:
+        processes.start('bicycle_sim', 'bicycle_sim.node', namespace, initial_speed=speed,
+                        initial_roll_rate=0.5, real_time_factor=0.0)
+        recorder.wait_for(lambda: recorder.fallen, STARTUP_TIMEOUT + RUN, 'fallen = true')
+        # After the fall the simulator stops and keeps publishing the frozen state.
+        with recorder.lock:
+            start = len(recorder.samples)
+        recorder.wait_for(lambda: len(recorder.samples) > start + 2, 5.0, 'frozen state')
+        with recorder.lock:
+            stamp, roll, _, _ = recorder.samples[-1]
+    finally:
+        processes.stop()
+        recorder.close()
+    # The clock starts at 0 with the initial conditions: the stamp is the time of the fall.
+    assert abs(roll) > math.pi / 4, processes.logs()
+    assert stamp < RUN, processes.logs()
+
+
+def _state_message(names_values):
+    msg = JointState()
+    msg.name = [name for name, _, _ in names_values]
+    msg.position = [float(p) for _, p, _ in names_values]
+    msg.velocity = [float(v) for _, _, v in names_values]
+    return msg
+
+
+def test_controller_publishes_zero_torques_when_the_state_stops(ros, tmp_path):
+    namespace = _namespace('timeout', 0.0)
+    recorder = Recorder(ros, namespace)
+    rear = []
+    rear_sub = ros.create_subscription(Float64, f'{namespace}/rear_wheel_torque',
+                                       lambda msg: rear.append(msg.data), 100)
+    publisher = ros.create_publisher(JointState, f'{namespace}/state', 10)
+    processes = Processes(tmp_path)
+    try:
+        processes.start('balance_controller', 'bicycle_sim.controller_node', namespace,
+                        target_speed=3.0, state_timeout=0.2)
+        # No state yet: zero torques at state_timeout / 5 intervals.
+        recorder.wait_for(lambda: len(recorder.steer_commands) >= 5, STARTUP_TIMEOUT,
+                          'zero torques before any state')
+        with recorder.lock:
+            assert set(recorder.steer_commands) == {0.0}
+        # Leaning right (ROS roll > 0) at 3 m/s in a straight line, 0.3 s of messages.
+        msg = _state_message([('x', 0.0, 3.0), ('y', 0.0, 0.0), ('yaw', 0.0, 0.0),
+                              ('roll', 0.05, 0.0), ('pitch', -0.31, 0.0),
+                              ('rear_wheel', 0.0, 10.0), ('steer', 0.0, 0.0),
+                              ('front_wheel', 0.0, 8.5)])
+        with recorder.lock:
+            before = len(recorder.steer_commands)
+        for k in range(30):
+            msg.header.stamp.nanosec = 10_000_000 * k
+            publisher.publish(msg)
+            time.sleep(0.01)
+        with recorder.lock:
+            answers = [v for v in recorder.steer_commands[before:] if v != 0.0]
+        assert answers, processes.logs()
+        # Steer into the lean: right, which is negative in ROS (positive steers left).
+        assert all(v < 0.0 for v in answers)
+        time.sleep(0.6)
+        with recorder.lock:
+            tail = recorder.steer_commands[-3:]
+        assert tail == [0.0, 0.0, 0.0]
+        assert rear[-3:] == [0.0, 0.0, 0.0]
+    finally:
+        processes.stop()
+        ros.destroy_subscription(rear_sub)
+        ros.destroy_publisher(publisher)
+        recorder.close()
+    logs = processes.logs()
+    assert logs.count('waiting for state messages; publishing zero torques') == 1
+    assert 'state messages are arriving' in logs
+    assert 'no state message for 0.' in logs and '(state_timeout 0.2 s): publishing zero ' \
+        'torques' in logs
+
+
+def test_parameters_have_descriptors_ranges_and_validation(ros):
+    from rcl_interfaces.msg import ParameterType
+    from rclpy.parameter import Parameter
+
+    from bicycle_sim import controller_node
+    node = controller_node.BalanceControllerNode(context=ros.context)
+    try:
+        for spec in controller_node.PARAMETERS:
+            descriptor = node.describe_parameter(spec.name)
+            assert descriptor.description == spec.description and '[' in spec.description \
+                or spec.name == 'bicycle'
+            assert descriptor.read_only == spec.read_only
+            if descriptor.type == ParameterType.PARAMETER_DOUBLE:
+                assert len(descriptor.floating_point_range) == 1, spec.name
+        ok = node.set_parameters([Parameter('target_speed', value=6.5)])[0]
+        assert ok.successful and node._controller.target_speed == 6.5
+        for name, value in (('target_speed', -1.0), ('max_steer_torque', float('nan')),
+                            ('max_steer_torque', 1e9), ('speed_bandwidth', 2.0)):
+            result = node.set_parameters([Parameter(name, value=value)])[0]
+            assert not result.successful, (name, value)
+        assert node._controller.max_steer_torque == 15.0
+        ok = node.set_parameters([Parameter('max_steer_torque', value=9.0)])[0]
+        assert ok.successful and node._controller.max_steer_torque == 9.0
+    finally:
+        node.destroy_node()
