@@ -1,0 +1,214 @@
+"""Benchmark of the real-time ROS 2 node (``bicycle_sim_node``) as a separate process.
+
+Two runs of the installed executable, each observed over DDS by a small probe node:
+
+1. real time (``real_time_factor`` 1, default 1 kHz steps / 100 Hz publications) for
+   ``--duration`` seconds (default 60):
+   - sim-time drift against the wall clock, measured outside the node: for every ``/clock``
+     message the offset ``arrival wall time - stamp``; the change of its minimum (the message
+     with the least transport delay) between the first and last 5 s windows is the drift
+     (transport jitter cancels out; target < 1 ms over the run);
+   - the node's own loop statistics, from its last ``diagnostics`` message and the summary it
+     logs at shutdown: step lateness p50 / p99 / max, missed deadlines (caught up: no drift),
+     resynchronisations / dropped steps (the only source of drift);
+   - the node's CPU share of one core, from ``/proc/<pid>/stat`` (utime + stime) over the
+     measurement window (target < 25 %).
+2. as fast as possible (``real_time_factor`` 0, with ``/clock``) for ``--afap-duration``
+   seconds: the real-time factor reached (simulation seconds per wall second, publishing
+   included), from ``/clock`` and the node's diagnostics.
+
+Usage: ``python benchmarks/bench_node.py [--duration 60] [--afap-duration 10] [--json out]``.
+"""
+
+import argparse
+import json
+import os
+from pathlib import Path
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.qos import QoSProfile
+from rclpy.signals import SignalHandlerOptions
+
+from diagnostic_msgs.msg import DiagnosticArray
+from rosgraph_msgs.msg import Clock
+
+DOMAIN_ID = 1 + (os.getpid() + 57) % 200
+WINDOW = 5.0   # s, the windows that estimate the initial and final clock offsets
+
+
+def node_executable():
+    path = (shutil.which('bicycle_sim_node', path=str(Path(sys.prefix) / 'bin'))
+            or shutil.which('bicycle_sim_node'))
+    if path is None:
+        sys.exit('bicycle_sim_node is not installed (pip install -e .)')
+    return path
+
+
+def cpu_seconds(pid):
+    """utime + stime [s] of a process, from /proc/<pid>/stat (None if unavailable)."""
+    try:
+        text = Path(f'/proc/{pid}/stat').read_text()
+    except OSError:
+        return None
+    fields = text[text.rindex(')') + 2:].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf('SC_CLK_TCK')
+
+
+class Probe:
+    """Records /clock arrivals and the latest diagnostics of the node."""
+
+    def __init__(self):
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=DOMAIN_ID,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node('bench_probe', context=self.context)
+        self.clock = []       # (arrival monotonic [s], stamp [s])
+        self.diagnostics = None
+        self.node.create_subscription(Clock, '/clock', self._on_clock, QoSProfile(depth=100))
+        self.node.create_subscription(DiagnosticArray, 'diagnostics', self._on_diagnostics, 10)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self):
+        try:
+            self.executor.spin()
+        except (ExternalShutdownException, KeyboardInterrupt):
+            pass
+
+    def _on_clock(self, msg):
+        self.clock.append((time.monotonic(), msg.clock.sec + 1e-9 * msg.clock.nanosec))
+
+    def _on_diagnostics(self, msg):
+        self.diagnostics = {kv.key: kv.value for kv in msg.status[0].values}
+
+    def close(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self.thread.join(timeout=2.0)
+
+
+def run_node(probe, duration, params, log_path):
+    """Run the node for ``duration`` s of measurement; return a dict of results."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN_ID),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    cmd = [node_executable(), '--ros-args']
+    for name, value in params.items():
+        cmd += ['-p', f'{name}:={value}']
+    probe.clock.clear()
+    probe.diagnostics = None
+    with open(log_path, 'wb') as log:
+        proc = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT)
+        try:
+            deadline = time.monotonic() + 120
+            while not probe.clock and time.monotonic() < deadline:
+                if proc.poll() is not None:
+                    sys.exit(f'the node exited:\n{Path(log_path).read_text()}')
+                time.sleep(0.05)
+            time.sleep(1.0)   # settle: discovery, first diagnostics
+            start_wall, start_cpu = time.monotonic(), cpu_seconds(proc.pid)
+            start_index = len(probe.clock)
+            time.sleep(duration)
+            end_wall, end_cpu = time.monotonic(), cpu_seconds(proc.pid)
+            diagnostics = probe.diagnostics
+            samples = probe.clock[start_index:]
+        finally:
+            proc.send_signal(signal.SIGINT)
+            try:
+                proc.wait(10)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+                proc.wait()
+    wall = end_wall - start_wall
+    result = {'wall_s': wall, 'messages': len(samples), 'diagnostics': diagnostics}
+    if start_cpu is not None and end_cpu is not None:
+        result['cpu_percent_of_one_core'] = 100.0 * (end_cpu - start_cpu) / wall
+    if len(samples) >= 2:
+        (ta, sa), (tb, sb) = samples[0], samples[-1]
+        result['real_time_factor'] = (sb - sa) / (tb - ta)
+        first = [t - s for t, s in samples if t - samples[0][0] <= WINDOW]
+        last = [t - s for t, s in samples if samples[-1][0] - t <= WINDOW]
+        result['drift_ms'] = 1e3 * (min(last) - min(first))
+        result['sim_span_s'] = sb - sa
+        result['wall_span_s'] = tb - ta
+    text = Path(log_path).read_text(errors='replace')
+    summary = re.search(r'loop statistics: (.*)', text)
+    if summary:
+        result['shutdown_summary'] = dict(item.split('=', 1)
+                                          for item in summary.group(1).split(', '))
+    return result
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--duration', type=float, default=60.0,
+                        help='real-time measurement [s] (default 60)')
+    parser.add_argument('--afap-duration', type=float, default=10.0,
+                        help='as-fast-as-possible measurement [s] (default 10; 0 skips)')
+    parser.add_argument('--rate', type=int, default=1000, help='rate_hz (default 1000)')
+    parser.add_argument('--publish-rate', type=float, default=100.0,
+                        help='publish_rate_hz (default 100)')
+    parser.add_argument('--json', type=Path, help='also write the results to this file')
+    args = parser.parse_args(argv)
+    if args.duration <= 2 * WINDOW:
+        parser.error(f'--duration must exceed {2 * WINDOW:g} s')
+
+    probe = Probe()
+    results = {}
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            base = {'rate_hz': args.rate, 'publish_rate_hz': args.publish_rate,
+                    'publish_clock': 'true'}
+            print(f'real time: {args.duration:g} s at {args.rate} Hz / {args.publish_rate:g} Hz'
+                  ' ...', flush=True)
+            results['real_time'] = run_node(probe, args.duration,
+                                            {**base, 'real_time_factor': 1.0},
+                                            Path(tmp) / 'rt.log')
+            if args.afap_duration > 0:
+                print(f'as fast as possible: {args.afap_duration:g} s ...', flush=True)
+                results['as_fast_as_possible'] = run_node(
+                    probe, args.afap_duration, {**base, 'real_time_factor': 0.0},
+                    Path(tmp) / 'afap.log')
+    finally:
+        probe.close()
+
+    rt = results['real_time']
+    d = rt.get('diagnostics') or {}
+    s = rt.get('shutdown_summary') or {}
+    print()
+    print(f'{"real time":<40}{"":>14}')
+    print(f'{"  wall / sim span [s]":<40}{rt["wall_span_s"]:>14.3f} / {rt["sim_span_s"]:.3f}')
+    print(f'{"  drift of sim time vs wall [ms]":<40}{rt["drift_ms"]:>14.3f}   (target < 1)')
+    print(f'{"  real-time factor":<40}{rt["real_time_factor"]:>14.6f}')
+    for key in ('lateness_p50_us', 'lateness_p99_us', 'lateness_max_us', 'missed_deadlines',
+                'resynchronisations', 'dropped_steps', 'steps'):
+        value = s.get(key, d.get(key, '?'))
+        print(f'  {key:<38}{value:>14}')
+    print(f'{"  node CPU [% of one core]":<40}'
+          f'{rt.get("cpu_percent_of_one_core", float("nan")):>14.1f}   (target < 25)')
+    if 'as_fast_as_possible' in results:
+        af = results['as_fast_as_possible']
+        print(f'{"as fast as possible":<40}')
+        rtf = af.get('real_time_factor', float('nan'))
+        print(f'{"  real-time factor (/clock)":<40}{rtf:>14.2f}')
+        print(f'{"  node CPU [% of one core]":<40}'
+              f'{af.get("cpu_percent_of_one_core", float("nan")):>14.1f}')
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,753 @@
+"""The ROS 2 node ``bicycle_sim``: a real-time Carvallo-Whipple bicycle driven by torques.
+
+A thin layer over :class:`bicycle_sim.Simulator`: all physics comes from the simulator, all
+frame conversions from :mod:`bicycle_sim.ros_conventions` (its docstring has the sign table),
+and the fixed-rate scheduling from :mod:`bicycle_sim.realtime`.  All names are relative, so a
+namespace holds one bicycle (``/clock`` excepted).
+
+Subscriptions (``std_msgs/msg/Float64``, N m, REP-103 signs)
+    ``steer_torque``       about the steer axis pointing up: positive steers left.
+    ``rear_wheel_torque``  on the rear wheel from the rear frame: positive drives forward.
+    ``roll_torque``        a disturbance from the ground on the rear frame about the forward
+                           axis: positive leans the bicycle to the right (REP-103: x forward,
+                           y left, z up, right-hand rule about x).
+
+    A command holds until a new one arrives, for at most ``command_timeout`` seconds of
+    simulation time (then it counts as zero).  Non-finite values are dropped (the previous
+    value stays) and values beyond ``max_*_torque`` are clamped, each with a throttled warning.
+
+Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation time)
+    ``joint_states`` (sensor_msgs/JointState)  rear_wheel_joint, steer_joint,
+        front_wheel_joint: position [rad], velocity [rad/s], effort [N m] = the torque applied
+        during the last step (front wheel: 0).
+    ``pose`` (geometry_msgs/PoseStamped), ``odom`` (nav_msgs/Odometry)  ``base_link``: the rear
+        frame at the rear contact point in ``odom``, the identity orientation when upright and
+        steered straight; the odometry twist is in ``base_link`` (linear velocity of the rear
+        contact point, angular velocity of the rear frame).
+    ``state`` (sensor_msgs/JointState)  the eight coordinates by name (x, y, yaw, roll, pitch,
+        rear_wheel, steer, front_wheel) as position [m or rad] and their rates as velocity
+        [m/s or rad/s], with the ROS signs of ros_conventions.STATE_SIGNS; effort empty.
+    ``markers`` (visualization_msgs/MarkerArray)  in ``odom``: namespaces ``wheels``
+        (cylinders, id 0 rear, 1 front), ``spokes`` (a box across each wheel that turns with
+        it), ``frame`` (id 0 rear frame: rear wheel centre to the steer axis point; 1 steer
+        tube: d2 along the steer axis; 2 fork offset: d3 to the front wheel centre) and
+        ``mass_centres`` (spheres: 0 rear frame, 1 front frame, 2 rear wheel, 3 front wheel).
+    ``fallen`` (std_msgs/Bool, reliable, transient local)  true after a fall, false after a
+        reset.
+    ``/clock`` (rosgraph_msgs/Clock)  when ``publish_clock`` is true.
+    ``diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz wall clock)  the loop statistics:
+        sim_time, wall_time, real_time_factor (target and measured), steps, missed_deadlines,
+        resynchronisations, dropped_steps, lateness_p50/p99/max/mean_us, lag_us (how far the
+        simulation clock trails the wall clock), cpu_percent (of one core, since the last
+        report), state (running, paused, fallen, diverged).  The same summary is logged at
+        shutdown.
+
+Services
+    ``reset`` (std_srvs/Trigger)  back to the initial conditions in the current parameters; the
+        simulation clock continues (stamps never go backwards), commands are cleared, ``fallen``
+        becomes false; the paused state is kept.
+    ``pause`` (std_srvs/SetBool)  true pauses, false resumes.  While paused (or stopped after a
+        fall or a failed integration) messages keep coming at ``publish_rate_hz`` with the frozen
+        stamp, and commands received then start their timeout at the frozen time.
+
+Parameters: see :data:`PARAMETERS` (also ``config/bicycle_sim.yaml``).  ``duration`` [s] stops
+the node after that much wall-clock time (0: run until SIGINT/SIGTERM), for ``DURATION=N make
+run``.
+"""
+
+import math
+import os
+import sys
+import threading
+import time
+from typing import NamedTuple
+
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import (FloatingPointRange, IntegerRange, ParameterDescriptor,
+                                ParameterType, SetParametersResult)
+import rclpy
+from rclpy.clock import Clock, ClockType
+from rclpy.exceptions import ParameterException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.task import Future
+from rosgraph_msgs.msg import Clock as ClockMsg
+from sensor_msgs.msg import JointState
+from std_msgs.msg import Bool, Float64
+from std_srvs.srv import SetBool, Trigger
+from visualization_msgs.msg import Marker, MarkerArray
+
+from bicycle_sim import IntegrationError, ParameterError, Simulator
+from bicycle_sim import ros_conventions as rc
+from bicycle_sim.parameters import bicycle_file
+from bicycle_sim.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
+
+NODE_NAME = 'bicycle_sim'
+#: Busy-wait this long [s] before each deadline after sleeping (trades CPU for lateness).
+SPIN_WAIT = 50e-6
+#: Fall this far behind the wall clock [s] and the loop resynchronises instead of catching up.
+MAX_LAG = 0.5
+#: GIL switch interval [s] of the node's process: bounds how long the executor thread can keep
+#: the stepping thread waiting (Python's default is 5 ms).
+SWITCH_INTERVAL = 200e-6
+_THROTTLE = 1.0  # s between repeated warnings
+
+
+class ParameterSpec(NamedTuple):
+    """One ROS parameter of the node."""
+
+    name: str
+    default: object
+    description: str          # with unit and sign convention
+    range: tuple = None       # (from, to) inclusive, for numbers
+    read_only: bool = False
+
+
+_PI = math.pi
+#: Every parameter of the node.  Initial conditions use REP-103 signs (see ros_conventions).
+PARAMETERS = (
+    ParameterSpec('rate_hz', 1000, 'Integration rate [Hz]; the fixed step is 1/rate_hz s.',
+                  (10, 100000), read_only=True),
+    ParameterSpec('publish_rate_hz', 100.0, 'Publication rate [Hz] of joint_states, pose, odom, '
+                  'state, markers and /clock; rate_hz / publish_rate_hz must be an integer.',
+                  (0.1, 100000.0)),
+    ParameterSpec('real_time_factor', 1.0, 'Simulation seconds per wall-clock second [-]; '
+                  '0 = as fast as possible.', (0.0, 1000.0)),
+    ParameterSpec('bicycle', 'benchmark', 'Bicycle parameter file: a path to a YAML file, or '
+                  'the name of one shipped in share/bicycle_sim/config/bicycles (benchmark, '
+                  'benchmark_moore).', read_only=True),
+    ParameterSpec('initial_speed', 4.6, 'Initial forward speed of the rear contact point '
+                  '[m/s] (applied at start-up and on reset).', (-50.0, 50.0)),
+    ParameterSpec('initial_roll', 0.0, 'Initial roll [rad], about x forward: positive leans '
+                  'right.', (-1.5, 1.5)),
+    ParameterSpec('initial_roll_rate', 0.5, 'Initial roll rate [rad/s], positive leaning '
+                  'right.', (-50.0, 50.0)),
+    ParameterSpec('initial_steer', 0.0, 'Initial steer_joint angle [rad], about the steer axis '
+                  'pointing up: positive steers left.', (-1.5, 1.5)),
+    ParameterSpec('initial_steer_rate', 0.0, 'Initial steer_joint rate [rad/s], positive '
+                  'steering left.', (-50.0, 50.0)),
+    ParameterSpec('initial_yaw', 0.0, 'Initial heading [rad] in odom, about z up: positive '
+                  'turns left.', (-2.0 * _PI, 2.0 * _PI)),
+    ParameterSpec('initial_x', 0.0, 'Initial rear contact point x [m] in odom.', (-1e6, 1e6)),
+    ParameterSpec('initial_y', 0.0, 'Initial rear contact point y [m] in odom (left).',
+                  (-1e6, 1e6)),
+    ParameterSpec('command_timeout', 0.5, 'A torque topic silent for this long [s] of '
+                  'simulation time counts as zero; 0 = commands never time out.',
+                  (0.0, 3600.0)),
+    ParameterSpec('max_roll_torque', 200.0, 'roll_torque commands are clamped to '
+                  '+/- this [N m].', (0.0, 1e5)),
+    ParameterSpec('max_rear_wheel_torque', 100.0, 'rear_wheel_torque commands are clamped to '
+                  '+/- this [N m].', (0.0, 1e5)),
+    ParameterSpec('max_steer_torque', 20.0, 'steer_torque commands are clamped to '
+                  '+/- this [N m].', (0.0, 1e5)),
+    ParameterSpec('fall_angle', _PI / 4.0, '|roll| beyond this [rad] is a fall.', (0.01, 1.55)),
+    ParameterSpec('on_fall', 'stop', 'What a fall does: "stop" (the bicycle stops until '
+                  'reset) or "reset" (back to the initial conditions at once).'),
+    ParameterSpec('publish_clock', False, 'Publish the simulation time on /clock '
+                  '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
+    ParameterSpec('frame_id', 'odom', 'Fixed frame of pose, odom and markers.',
+                  read_only=True),
+    ParameterSpec('base_frame_id', 'base_link', 'Child frame of odom (the rear frame at the '
+                  'rear contact point).', read_only=True),
+    ParameterSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
+                  '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+)
+_SPECS = {spec.name: spec for spec in PARAMETERS}
+ON_FALL_CHOICES = ('stop', 'reset')
+_INITIAL = ('speed', 'roll', 'roll_rate', 'steer', 'steer_rate', 'yaw', 'x', 'y')
+_COMMANDS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
+
+
+def parameter_descriptor(spec):
+    """Return the ParameterDescriptor of a :class:`ParameterSpec`."""
+    kinds = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEGER,
+             float: ParameterType.PARAMETER_DOUBLE, str: ParameterType.PARAMETER_STRING}
+    descriptor = ParameterDescriptor(name=spec.name, type=kinds[type(spec.default)],
+                                     description=spec.description, read_only=spec.read_only)
+    if spec.range is not None:
+        if isinstance(spec.default, int):
+            descriptor.integer_range = [IntegerRange(
+                from_value=spec.range[0], to_value=spec.range[1], step=0)]
+        else:
+            descriptor.floating_point_range = [FloatingPointRange(
+                from_value=float(spec.range[0]), to_value=float(spec.range[1]), step=0.0)]
+    return descriptor
+
+
+def publish_ratio(rate_hz, publish_rate_hz):
+    """Return the integer steps per publication, or raise ValueError naming the bad values."""
+    if not (math.isfinite(publish_rate_hz) and 0.0 < publish_rate_hz <= rate_hz):
+        raise ValueError(f'publish_rate_hz must be in (0, rate_hz = {rate_hz}] Hz, '
+                         f'got {publish_rate_hz!r}')
+    ratio = rate_hz / publish_rate_hz
+    if abs(ratio - round(ratio)) > 1e-9 * ratio:
+        raise ValueError(f'rate_hz / publish_rate_hz must be an integer, got {rate_hz} / '
+                         f'{publish_rate_hz!r} = {ratio:.6g}')
+    return int(round(ratio))
+
+
+def resolve_bicycle(value):
+    """Return the parameter file path of the ``bicycle`` parameter (a path or a shipped name)."""
+    value = str(value).strip()
+    if not value:
+        raise ValueError('bicycle must name a parameter file, got an empty string')
+    if os.sep in value or os.path.exists(value):
+        return value
+    return str(bicycle_file(value))
+
+
+class StartupError(Exception):
+    """The node cannot start (bad parameters or bicycle file); the message says why."""
+
+
+class _Command:
+    """The latest value of one torque topic (ROS sign, clamped) and when it arrived [ns]."""
+
+    __slots__ = ('value', 'stamp')
+
+    def __init__(self):
+        self.value = 0.0
+        self.stamp = None   # simulation clock [ns] at receipt; None: no command
+
+
+class BicycleSimNode(Node):
+    """The bicycle_sim node (see the module docstring for its interface)."""
+
+    def __init__(self, **kwargs):
+        super().__init__(NODE_NAME, **kwargs)
+        for spec in PARAMETERS:
+            try:
+                self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
+            except ParameterException as exc:
+                raise StartupError(f'parameter {spec.name}: {exc}') from None
+        p = {spec.name: self.get_parameter(spec.name).value for spec in PARAMETERS}
+        self._rate_hz = int(p['rate_hz'])
+        try:
+            self._ratio = publish_ratio(self._rate_hz, p['publish_rate_hz'])
+            if p['on_fall'] not in ON_FALL_CHOICES:
+                raise ValueError(f'on_fall must be one of {ON_FALL_CHOICES}, '
+                                 f'got {p["on_fall"]!r}')
+            for name in ('frame_id', 'base_frame_id'):
+                if not p[name].strip():
+                    raise ValueError(f'{name} must not be empty')
+            self._bicycle_path = resolve_bicycle(p['bicycle'])
+            self._sim = Simulator(self._bicycle_path, dt=1.0 / self._rate_hz)
+        except ParameterError as exc:
+            raise StartupError(f'invalid bicycle file {p["bicycle"]!r}: {exc}') from None
+        except (ValueError, OSError) as exc:
+            raise StartupError(str(exc)) from None
+        self._settings = p
+        # The constructor leaves the bicycle upright and straight: its pitch is the offset
+        # that makes base_link's nominal orientation the identity.
+        self._nominal_pitch = float(self._sim.q[4])
+        self._frame_id = p['frame_id']
+        self._base_frame_id = p['base_frame_id']
+        sp = self._sim.parameters
+        self._wheel_radius = (sp['rr'], sp['rf'])
+        self._d2 = sp['d2']
+
+        self._lock = threading.RLock()
+        self._commands = {name: _Command() for name in _COMMANDS}
+        self._paused = False
+        self._fallen = False
+        self._diverged = False
+        self._falls = 0
+        self._clock_offset_ns = 0     # simulation clock at the last reset [ns]
+        self._clock_ns = 0            # simulation clock now [ns], never decreases
+        try:
+            self._reset_simulator()
+        except ValueError as exc:
+            raise StartupError(f'initial conditions: {exc}') from None
+
+        self._pending_rtf = None
+        self._scheduler = FixedRateScheduler(1.0 / self._rate_hz, p['real_time_factor'],
+                                             max_lag=MAX_LAG)
+
+        # Interfaces.
+        qos = QoSProfile(depth=10)
+        latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        self._pub_joints = self.create_publisher(JointState, 'joint_states', qos)
+        self._pub_pose = self.create_publisher(PoseStamped, 'pose', qos)
+        self._pub_odom = self.create_publisher(Odometry, 'odom', qos)
+        self._pub_state = self.create_publisher(JointState, 'state', qos)
+        self._pub_markers = self.create_publisher(MarkerArray, 'markers', qos)
+        self._pub_fallen = self.create_publisher(Bool, 'fallen', latched)
+        self._pub_diagnostics = self.create_publisher(DiagnosticArray, 'diagnostics', qos)
+        self._pub_clock = (self.create_publisher(ClockMsg, '/clock', qos)
+                           if p['publish_clock'] else None)
+        for name in _COMMANDS:
+            self.create_subscription(Float64, name,
+                                     lambda msg, name=name: self._on_command(name, msg), qos)
+        self.create_service(Trigger, 'reset', self._on_reset)
+        self.create_service(SetBool, 'pause', self._on_pause)
+        self.add_on_set_parameters_callback(self._validate_parameters)
+        self.add_post_set_parameters_callback(self._apply_parameters)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self._diag_last = (time.monotonic(), time.process_time(), self._clock_ns)
+        self._wall_start = time.monotonic()
+        self.create_timer(1.0, self._publish_diagnostics, clock=steady)
+        #: Done when the node should stop (``duration`` elapsed, or the stepping thread
+        #: failed: then ``failure`` is the exception); main() spins until then.
+        self.finished = Future()
+        self.failure = None
+        if p['duration'] > 0.0:
+            self._duration_timer = self.create_timer(p['duration'], self._on_duration,
+                                                     clock=steady)
+        self._publish_fallen()
+        self._messages = self._make_messages()
+
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._loop, name='bicycle_sim_step', daemon=True)
+        self.get_logger().info(
+            f'bicycle {self._bicycle_path} ({self._sim.backend} backend): '
+            f'{self._rate_hz} Hz steps, publishing at {self._rate_hz / self._ratio:g} Hz, '
+            f'real_time_factor {p["real_time_factor"]:g}'
+            + (', /clock' if self._pub_clock else '')
+            + (f', stopping after {p["duration"]:g} s' if p['duration'] > 0.0 else ''))
+        self._thread.start()
+
+    # --------------------------------------------------------------------------------------
+    # life cycle
+
+    def destroy_node(self):
+        """Stop the stepping thread, log the loop statistics, then destroy the node."""
+        stop = getattr(self, '_stop', None)
+        summary = None
+        logger_name = self.get_logger().name
+        if stop is not None and not stop.is_set():
+            stop.set()
+            self._thread.join(timeout=2.0)
+            summary = 'loop statistics: ' + ', '.join(
+                f'{key}={value}' for key, value in self.statistics().items())
+        result = super().destroy_node()
+        if summary is not None:
+            # Not the node's logger: after SIGINT its /rosout publisher is gone.
+            rclpy.logging.get_logger(logger_name).info(summary)
+        return result
+
+    def _on_duration(self):
+        self._duration_timer.cancel()
+        self.get_logger().info(f'duration {self._settings["duration"]:g} s elapsed, stopping')
+        if not self.finished.done():
+            self.finished.set_result(True)
+
+    # --------------------------------------------------------------------------------------
+    # simulation state (callers hold self._lock except in __init__)
+
+    def _initial_conditions(self):
+        s = self._settings
+        return rc.initial_conditions_to_moore(**{name: s['initial_' + name]
+                                                 for name in _INITIAL})
+
+    def _reset_simulator(self):
+        """Reset to the initial conditions; ValueError leaves everything unchanged."""
+        self._sim.reset(**self._initial_conditions())
+        self._clock_offset_ns = self._clock_ns
+        for command in self._commands.values():
+            command.value, command.stamp = 0.0, None
+        self._fallen = False
+        self._diverged = False
+
+    def _sim_clock_ns(self, steps):
+        return self._clock_offset_ns + steps * 1_000_000_000 // self._rate_hz
+
+    def _running(self):
+        return not (self._paused or self._fallen or self._diverged)
+
+    def _active_torques(self):
+        """Return the ROS command values in force now and how many steps they stay so."""
+        now = self._clock_ns
+        timeout_ns = int(round(self._settings['command_timeout'] * 1e9))
+        values = []
+        steps = None
+        for name in _COMMANDS:
+            command = self._commands[name]
+            if command.stamp is None:
+                values.append(0.0)
+                continue
+            if timeout_ns == 0:
+                values.append(command.value)
+                continue
+            expiry = command.stamp + timeout_ns - self._clock_offset_ns
+            if expiry <= now - self._clock_offset_ns:
+                values.append(0.0)
+                continue
+            values.append(command.value)
+            # First step count n with clock(n) >= expiry (integer maths, exact).
+            n = -(-expiry * self._rate_hz // 1_000_000_000) - self._sim.steps
+            steps = max(1, n) if steps is None else min(steps, max(1, n))
+        return values, steps
+
+    def _advance(self, n):
+        """Run ``n`` steps if the bicycle is running (under the lock)."""
+        with self._lock:
+            while n > 0 and self._running():
+                values, limit = self._active_torques()
+                m = n if limit is None else min(n, limit)
+                t4, t6, t7 = rc.torques_from_commands(*values)
+                try:
+                    self._sim.step(m, roll_torque=t4, rear_wheel_torque=t6, steer_torque=t7)
+                except IntegrationError as exc:
+                    self._clock_ns = self._sim_clock_ns(self._sim.steps)
+                    self._diverged = True
+                    self.get_logger().error(f'{exc}; the bicycle is stopped until reset')
+                    return
+                n -= m
+                self._clock_ns = self._sim_clock_ns(self._sim.steps)
+                roll = self._sim.q[3]
+                if abs(roll) > self._settings['fall_angle']:
+                    self._on_fall(roll)
+
+    def _on_fall(self, roll):
+        self._falls += 1
+        action = self._settings['on_fall']
+        self.get_logger().warn(
+            f'the bicycle fell at t = {self._sim.time:.3f} s after reset (clock '
+            f'{self._clock_ns * 1e-9:.3f} s): roll = {roll:.4f} rad, beyond fall_angle '
+            f'{self._settings["fall_angle"]:.4f} rad; on_fall={action}'
+            + (': stopped until reset' if action == 'stop' else ': resetting'))
+        self._fallen = True
+        self._publish_fallen()
+        if action == 'reset':
+            try:
+                self._reset_simulator()
+            except ValueError as exc:
+                self.get_logger().error(f'reset after the fall failed: {exc}')
+                return
+            self._publish_fallen()
+
+    # --------------------------------------------------------------------------------------
+    # stepping thread
+
+    def _loop(self):
+        reduce_timer_slack()
+        scheduler = self._scheduler
+        scheduler.start(time.monotonic())
+        phase = 0   # steps since the last publication
+        try:
+            while not self._stop.is_set():
+                if self._pending_rtf is not None:
+                    rtf, self._pending_rtf = self._pending_rtf, None
+                    scheduler.set_real_time_factor(rtf, time.monotonic())
+                ratio = self._ratio
+                if phase >= ratio:
+                    phase = 0
+                if scheduler.real_time_factor > 0.0:
+                    if not sleep_until(scheduler.next_deadline(), spin=SPIN_WAIT,
+                                       max_sleep=0.05):
+                        continue
+                    n = scheduler.poll(time.monotonic())
+                elif self._running():
+                    n = ratio - phase
+                else:  # as fast as possible, but nothing to step: publish at the wall rate
+                    self._stop.wait(ratio / self._rate_hz)
+                    phase = 0
+                    self._publish()
+                    continue
+                while n > 0 and not self._stop.is_set():
+                    chunk = min(n, ratio - phase)
+                    self._advance(chunk)
+                    scheduler.advance(chunk)
+                    n -= chunk
+                    phase += chunk
+                    if phase >= ratio:
+                        phase = 0
+                        self._publish()
+        except Exception as exc:  # noqa: B902 - report, never die silently
+            self.get_logger().fatal(f'stepping thread failed: {exc!r}; stopping the node')
+            self.failure = exc
+            if not self.finished.done():
+                self.finished.set_result(False)
+
+    # --------------------------------------------------------------------------------------
+    # publishing
+
+    def _stamp(self, clock_ns):
+        return Time(sec=clock_ns // 1_000_000_000, nanosec=clock_ns % 1_000_000_000)
+
+    def _make_messages(self):
+        """Pre-build the messages whose structure never changes (filled in by _publish)."""
+        joints = JointState()
+        joints.name = list(rc.JOINT_NAMES)
+        state = JointState()
+        state.name = list(rc.STATE_NAMES)
+        pose = PoseStamped()
+        pose.header.frame_id = self._frame_id
+        odom = Odometry()
+        odom.header.frame_id = self._frame_id
+        odom.child_frame_id = self._base_frame_id
+        markers = MarkerArray()
+        rr, rf = self._wheel_radius
+        width = 0.04
+        specs = [  # namespace, id, type, scale, rgba
+            ('wheels', 0, Marker.CYLINDER, (2 * rr, 2 * rr, width), (0.15, 0.15, 0.15, 0.9)),
+            ('wheels', 1, Marker.CYLINDER, (2 * rf, 2 * rf, width), (0.15, 0.15, 0.15, 0.9)),
+            ('spokes', 0, Marker.CUBE, (1.9 * rr, width + 0.01, 0.02), (0.9, 0.9, 0.9, 1.0)),
+            ('spokes', 1, Marker.CUBE, (1.9 * rf, width + 0.01, 0.02), (0.9, 0.9, 0.9, 1.0)),
+            ('frame', 0, Marker.CYLINDER, (0.03, 0.03, 1.0), (0.8, 0.1, 0.1, 1.0)),
+            ('frame', 1, Marker.CYLINDER, (0.03, 0.03, 1.0), (0.1, 0.3, 0.8, 1.0)),
+            ('frame', 2, Marker.CYLINDER, (0.03, 0.03, 1.0), (0.1, 0.3, 0.8, 1.0)),
+            ('mass_centres', 0, Marker.SPHERE, (0.12, 0.12, 0.12), (0.8, 0.1, 0.1, 0.8)),
+            ('mass_centres', 1, Marker.SPHERE, (0.07, 0.07, 0.07), (0.1, 0.3, 0.8, 0.8)),
+            ('mass_centres', 2, Marker.SPHERE, (0.05, 0.05, 0.05), (0.9, 0.6, 0.1, 0.8)),
+            ('mass_centres', 3, Marker.SPHERE, (0.05, 0.05, 0.05), (0.9, 0.6, 0.1, 0.8)),
+        ]
+        for ns, marker_id, kind, scale, rgba in specs:
+            m = Marker()
+            m.header.frame_id = self._frame_id
+            m.ns, m.id, m.type, m.action = ns, marker_id, kind, Marker.ADD
+            m.scale.x, m.scale.y, m.scale.z = map(float, scale)
+            m.color.r, m.color.g, m.color.b, m.color.a = rgba
+            m.pose.orientation.w = 1.0
+            markers.markers.append(m)
+        return {'joints': joints, 'state': state, 'pose': pose, 'odom': odom,
+                'markers': markers, 'clock': ClockMsg()}
+
+    def _snapshot(self):
+        with self._lock:
+            sim = self._sim
+            return (self._clock_ns, sim.q, sim.u, sim.torques, sim.points(), sim.body_poses())
+
+    def _publish(self):
+        """Publish the current state on every topic (called by the stepping thread)."""
+        clock_ns, q, u, torques, points, bodies = self._snapshot()
+        stamp = self._stamp(clock_ns)
+        m = self._messages
+
+        joints = m['joints']
+        joints.header.stamp = stamp
+        joints.position = rc.joint_positions(q).tolist()
+        joints.velocity = rc.joint_velocities(u).tolist()
+        joints.effort = rc.joint_efforts(torques['rear_wheel_torque'],
+                                         torques['steer_torque']).tolist()
+        state = m['state']
+        state.header.stamp = stamp
+        positions, velocities = rc.state_to_ros(q, u)
+        state.position = positions.tolist()
+        state.velocity = velocities.tolist()
+
+        position = rc.position_to_ros(points['rear_contact'])
+        rotation = rc.base_rotation(bodies['rear_frame'][1], self._nominal_pitch)
+        quaternion = rc.quaternion_from_rotation(rotation)
+        pose = m['pose']
+        pose.header.stamp = stamp
+        _set_pose(pose.pose, position, quaternion)
+        odom = m['odom']
+        odom.header.stamp = stamp
+        _set_pose(odom.pose.pose, position, quaternion)
+        velocity = rc.position_to_ros([u[0], u[1], 0.0])
+        omega = rc.position_to_ros(rc.rear_frame_angular_velocity(q[2], q[3], u[2], u[3], u[4]))
+        linear, angular = rc.base_twist(rotation, velocity, omega)
+        _set_vector(odom.twist.twist.linear, linear)
+        _set_vector(odom.twist.twist.angular, angular)
+
+        markers = m['markers'].markers
+        for marker in markers:
+            marker.header.stamp = stamp
+        for index, body in ((0, 'rear_wheel'), (1, 'front_wheel')):
+            centre, rotation = bodies[body]
+            centre = rc.position_to_ros(centre)
+            rotation = rc.rotation_to_ros(rotation)
+            _set_pose(markers[index].pose, centre,
+                      rc.quaternion_from_rotation(rc.wheel_marker_rotation(rotation)))
+            _set_pose(markers[2 + index].pose, centre, rc.quaternion_from_rotation(rotation))
+        steer_axis = points['steer_axis_point']
+        fork_top = steer_axis + self._d2 * bodies['front_frame'][1][:, 2]
+        for index, (a, b) in enumerate(((points['rear_wheel_centre'], steer_axis),
+                                        (steer_axis, fork_top),
+                                        (fork_top, points['front_wheel_centre']))):
+            centre, quat, length = rc.cylinder_between(rc.position_to_ros(a),
+                                                       rc.position_to_ros(b))
+            marker = markers[4 + index]
+            _set_pose(marker.pose, centre, quat)
+            marker.scale.z = max(length, 1e-3)
+        for index, body in enumerate(('rear_frame', 'front_frame', 'rear_wheel', 'front_wheel')):
+            _set_pose(markers[7 + index].pose, rc.position_to_ros(bodies[body][0]), None)
+
+        self._pub_joints.publish(joints)
+        self._pub_state.publish(state)
+        self._pub_pose.publish(pose)
+        self._pub_odom.publish(odom)
+        self._pub_markers.publish(m['markers'])
+        if self._pub_clock is not None:
+            clock = m['clock']
+            clock.clock = stamp
+            self._pub_clock.publish(clock)
+
+    def _publish_fallen(self):
+        self._pub_fallen.publish(Bool(data=self._fallen))
+
+    def statistics(self):
+        """Loop statistics (the diagnostics values) as a dict."""
+        s = self._scheduler.statistics.summary()
+        now = time.monotonic()
+        with self._lock:
+            clock_ns = self._clock_ns
+            status = ('diverged' if self._diverged else 'fallen' if self._fallen
+                      else 'paused' if self._paused else 'running')
+        return {
+            'state': status,
+            'sim_time': f'{clock_ns * 1e-9:.6f}',
+            'wall_time': f'{now - self._wall_start:.6f}',
+            'real_time_factor_target': f'{self._scheduler.real_time_factor:g}',
+            'steps': s['ticks'],
+            'missed_deadlines': s['missed_deadlines'],
+            'resynchronisations': s['resynchronisations'],
+            'dropped_steps': s['dropped_ticks'],
+            'lateness_mean_us': f'{s["lateness_mean"] * 1e6:.1f}',
+            'lateness_p50_us': f'{s["lateness_p50"] * 1e6:.1f}',
+            'lateness_p99_us': f'{s["lateness_p99"] * 1e6:.1f}',
+            'lateness_max_us': f'{s["lateness_max"] * 1e6:.1f}',
+            'lag_us': f'{self._scheduler.lag() * 1e6:.1f}',
+            'falls': self._falls,
+        }
+
+    def _publish_diagnostics(self):
+        values = self.statistics()
+        now, cpu = time.monotonic(), time.process_time()
+        last_wall, last_cpu, last_clock = self._diag_last
+        with self._lock:
+            clock_ns = self._clock_ns
+        self._diag_last = (now, cpu, clock_ns)
+        wall = max(now - last_wall, 1e-9)
+        values['real_time_factor'] = f'{(clock_ns - last_clock) * 1e-9 / wall:.4f}'
+        values['cpu_percent'] = f'{100.0 * (cpu - last_cpu) / wall:.1f}'
+        status = DiagnosticStatus(name=f'{self.get_name()}: simulation loop',
+                                  hardware_id=self.get_fully_qualified_name())
+        if values['state'] == 'diverged':
+            status.level, status.message = DiagnosticStatus.ERROR, 'integration failed'
+        elif values['state'] == 'fallen':
+            status.level, status.message = DiagnosticStatus.WARN, 'fallen'
+        else:
+            status.level, status.message = DiagnosticStatus.OK, values['state']
+        status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = self._stamp(clock_ns)
+        self._pub_diagnostics.publish(msg)
+
+    # --------------------------------------------------------------------------------------
+    # callbacks (executor thread)
+
+    def _on_command(self, name, msg):
+        value = msg.data
+        if not math.isfinite(value):
+            self.get_logger().warn(f'dropped non-finite {name} command {value!r}; the '
+                                   'previous value stays', throttle_duration_sec=_THROTTLE)
+            return
+        limit = self._settings['max_' + name]
+        if abs(value) > limit:
+            self.get_logger().warn(f'{name} command {value:g} N m clamped to +/- {limit:g} N m',
+                                   throttle_duration_sec=_THROTTLE)
+            value = math.copysign(limit, value)
+        with self._lock:
+            command = self._commands[name]
+            command.value, command.stamp = float(value), self._clock_ns
+
+    def _on_reset(self, request, response):
+        with self._lock:
+            try:
+                self._reset_simulator()
+            except ValueError as exc:
+                response.success, response.message = False, f'reset failed: {exc}'
+                return response
+            self._publish_fallen()
+            clock = self._clock_ns
+        response.success = True
+        response.message = f'reset to the initial conditions at clock {clock * 1e-9:.6f} s'
+        self.get_logger().info(response.message)
+        return response
+
+    def _on_pause(self, request, response):
+        with self._lock:
+            self._paused = bool(request.data)
+            clock = self._clock_ns
+        response.success = True
+        response.message = f'{"paused" if request.data else "running"} at clock ' \
+                           f'{clock * 1e-9:.6f} s'
+        self.get_logger().info(response.message)
+        return response
+
+    def _validate_parameters(self, parameters):
+        """Refuse a live update that is invalid (types and ranges are checked by rclpy)."""
+        problems = []
+        for param in parameters:
+            value = param.value
+            spec = _SPECS.get(param.name)
+            if spec is None:
+                continue
+            if isinstance(value, float) and not math.isfinite(value):
+                problems.append(f'{param.name} must be finite, got {value!r}')
+            elif param.name == 'publish_rate_hz':
+                try:
+                    publish_ratio(self._rate_hz, value)
+                except ValueError as exc:
+                    problems.append(str(exc))
+            elif param.name == 'on_fall' and value not in ON_FALL_CHOICES:
+                problems.append(f'on_fall must be one of {", ".join(ON_FALL_CHOICES)}, '
+                                f'got {value!r}')
+        if problems:
+            return SetParametersResult(successful=False, reason='; '.join(problems))
+        return SetParametersResult(successful=True)
+
+    def _apply_parameters(self, parameters):
+        settings = dict(self._settings)
+        for param in parameters:
+            if param.name in settings:
+                settings[param.name] = param.value
+        self._settings = settings
+        for param in parameters:
+            if param.name == 'publish_rate_hz':
+                self._ratio = publish_ratio(self._rate_hz, param.value)
+            elif param.name == 'real_time_factor':
+                self._pending_rtf = float(param.value)
+
+
+def _set_pose(pose, position, quaternion):
+    pose.position.x, pose.position.y, pose.position.z = map(float, position)
+    if quaternion is not None:
+        o = pose.orientation
+        o.x, o.y, o.z, o.w = map(float, quaternion)
+
+
+def _set_vector(vector, values):
+    vector.x, vector.y, vector.z = map(float, values)
+
+
+def main(args=None):
+    """Run the node until SIGINT, SIGTERM or ``duration``; return the exit status.
+
+    Jazzy pattern: rclpy.init(); spin; KeyboardInterrupt and ExternalShutdownException end the
+    spin quietly; finally destroy the node and try_shutdown.  rclpy's own signal handlers
+    (SignalHandlerOptions.ALL, the default of rclpy.init) cover SIGTERM as well as SIGINT: they
+    shut the context down, so the spin ends with ExternalShutdownException on the same path.
+    Exit status 1 when the node cannot start (the message says why) or the stepping thread
+    failed.
+    """
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    rclpy.init(args=args)
+    node = None
+    status = 0
+    try:
+        node = BicycleSimNode()
+        rclpy.spin_until_future_complete(node, node.finished)
+        if node.failure is not None:
+            status = 1
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except StartupError as exc:
+        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
+        status = 1
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return status
+
+
+if __name__ == '__main__':
+    sys.exit(main())

@@ -1,0 +1,30 @@
+# Default parameters of the bicycle_sim node (ROS 2 parameter file format).
+#   ros2 run bicycle_sim bicycle_sim_node --ros-args --params-file config/bicycle_sim.yaml
+# Every value here equals the node's built-in default (test/test_node.py checks it); the
+# parameter descriptions (ros2 param describe /bicycle_sim <name>) give units and ranges.
+# Initial conditions use REP-103 signs: x forward, y left, z up; roll about x (positive leans
+# right), steer about the steer axis pointing up (positive steers left), yaw about z up.
+/**/bicycle_sim:
+  ros__parameters:
+    rate_hz: 1000                  # integration rate [Hz] (read-only)
+    publish_rate_hz: 100.0         # publication rate [Hz]; rate_hz / publish_rate_hz integer
+    real_time_factor: 1.0          # simulation s per wall-clock s; 0 = as fast as possible
+    bicycle: benchmark             # parameter file path, or a name in share/bicycle_sim/config/bicycles (read-only)
+    initial_speed: 4.6             # [m/s]
+    initial_roll: 0.0              # [rad]
+    initial_roll_rate: 0.5         # [rad/s]
+    initial_steer: 0.0             # [rad]
+    initial_steer_rate: 0.0        # [rad/s]
+    initial_yaw: 0.0               # [rad]
+    initial_x: 0.0                 # [m]
+    initial_y: 0.0                 # [m]
+    command_timeout: 0.5           # [s] of simulation time; 0 = never
+    max_roll_torque: 200.0         # [N m]
+    max_rear_wheel_torque: 100.0   # [N m]
+    max_steer_torque: 20.0         # [N m]
+    fall_angle: 0.7853981633974483 # [rad] (pi/4)
+    on_fall: stop                  # stop | reset
+    publish_clock: false           # publish /clock (read-only)
+    frame_id: odom                 # (read-only)
+    base_frame_id: base_link       # (read-only)
+    duration: 0.0                  # stop after this many wall-clock seconds; 0 = run forever (read-only)

@@ -1,0 +1,727 @@
+"""Tests of the bicycle_sim node: the installed executable, started as a separate process.
+
+A test node in this process (its own rclpy context, on a domain id derived from the pid, with
+discovery limited to localhost) talks to it over DDS.  One node process serves most tests
+(module fixture ``bike``); each test that changes a parameter restores it.  Tests that need a
+known state pause the bicycle, reset it, and compare what the node publishes with the
+``Simulator`` core run here on the same input: the node's stamps are its simulation clock, so
+the step count of every sample is known exactly and the comparison can be tight.
+
+Tolerances: rates within 5 % of publish_rate_hz (the issue's bound); the node and the core
+run the same compiled model with the same step, so states agree to 1e-9 (rounding only).
+"""
+
+import math
+import os
+from pathlib import Path
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+rclpy = pytest.importorskip('rclpy')
+
+from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
+from geometry_msgs.msg import PoseStamped  # noqa: E402
+from nav_msgs.msg import Odometry  # noqa: E402
+from rcl_interfaces.msg import ParameterType  # noqa: E402
+from rclpy.context import Context  # noqa: E402
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
+from rclpy.parameter import Parameter  # noqa: E402
+from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
+from rclpy.signals import SignalHandlerOptions  # noqa: E402
+from rosgraph_msgs.msg import Clock  # noqa: E402
+from sensor_msgs.msg import JointState  # noqa: E402
+from std_msgs.msg import Bool, Float64  # noqa: E402
+from std_srvs.srv import SetBool, Trigger  # noqa: E402
+from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
+
+from bicycle_sim import Simulator  # noqa: E402
+from bicycle_sim.parameters import bicycle_file  # noqa: E402
+
+REPO = Path(__file__).resolve().parents[1]
+DOMAIN_ID = 1 + os.getpid() % 200
+RATE = 1000
+PUBLISH = 100.0
+TOPICS = {'joint_states': JointState, 'state': JointState, 'pose': PoseStamped,
+          'odom': Odometry, 'markers': MarkerArray, '/clock': Clock,
+          'diagnostics': DiagnosticArray}
+STATE_NAMES = ['x', 'y', 'yaw', 'roll', 'pitch', 'rear_wheel', 'steer', 'front_wheel']
+JOINTS = ['rear_wheel_joint', 'steer_joint', 'front_wheel_joint']
+
+
+def node_executable():
+    """The installed console script (the venv's, else the one on PATH)."""
+    path = (shutil.which('bicycle_sim_node', path=str(Path(sys.prefix) / 'bin'))
+            or shutil.which('bicycle_sim_node'))
+    if path is None:
+        pytest.skip('bicycle_sim_node is not installed (pip install -e .)')
+    return path
+
+
+def node_environment():
+    env = dict(os.environ)
+    env.update(ROS_DOMAIN_ID=str(DOMAIN_ID), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')
+    return env
+
+
+def stamp(msg):
+    """Header stamp [s] of a message (a MarkerArray: of its first marker; a Clock: clock)."""
+    if isinstance(msg, MarkerArray):
+        msg = msg.markers[0]
+    t = msg.clock if isinstance(msg, Clock) else msg.header.stamp
+    return t.sec + 1e-9 * t.nanosec
+
+
+class NodeProcess:
+    """The node as a subprocess; its log (stderr and stdout) goes to a file."""
+
+    def __init__(self, log_path, *params, args=()):
+        self.log_path = Path(log_path)
+        self._log = open(self.log_path, 'wb')
+        cmd = [node_executable(), *args, '--ros-args']
+        for name, value in params:
+            cmd += ['-p', f'{name}:={value}']
+        self.proc = subprocess.Popen(cmd, stdout=self._log, stderr=subprocess.STDOUT,
+                                     env=node_environment())
+
+    def log(self):
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text(errors='replace')
+
+    def stop(self, sig=signal.SIGINT, timeout=10.0):
+        """Send ``sig``; return (exit code, seconds until exit)."""
+        if self.proc.poll() is not None:
+            return self.proc.returncode, 0.0
+        t0 = time.monotonic()
+        self.proc.send_signal(sig)
+        try:
+            code = self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            code = self.proc.wait()
+        self._log.close()
+        return code, time.monotonic() - t0
+
+
+class Probe:
+    """A test node: records every message of TOPICS with its arrival time."""
+
+    def __init__(self, namespace=''):
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=DOMAIN_ID,
+                   signal_handler_options=SignalHandlerOptions.NO)
+        self.node = rclpy.create_node(f'probe_{os.getpid()}', context=self.context)
+        self.ns = namespace
+        self.lock = threading.Lock()
+        self.messages = {topic: [] for topic in TOPICS}
+        for topic, kind in TOPICS.items():
+            self.node.create_subscription(
+                kind, self._name(topic),
+                lambda msg, topic=topic: self._record(topic, msg), QoSProfile(depth=100))
+        self.fallen = []
+        self.node.create_subscription(
+            Bool, self._name('fallen'), lambda msg: self._record_fallen(msg),
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.commands = {name: self.node.create_publisher(Float64, self._name(name), 10)
+                         for name in ('steer_torque', 'rear_wheel_torque', 'roll_torque')}
+        self.reset_client = self.node.create_client(Trigger, self._name('reset'))
+        self.pause_client = self.node.create_client(SetBool, self._name('pause'))
+        self.params = AsyncParameterClient(self.node, self._name('bicycle_sim'))
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _name(self, name):
+        return name if name.startswith('/') or not self.ns else f'{self.ns}/{name}'
+
+    def _spin(self):
+        try:
+            self.executor.spin()
+        except (ExternalShutdownException, KeyboardInterrupt):
+            pass
+
+    def _record(self, topic, msg):
+        with self.lock:
+            self.messages[topic].append((time.monotonic(), msg))
+
+    def _record_fallen(self, msg):
+        with self.lock:
+            self.fallen.append(msg.data)
+
+    def close(self):
+        self.executor.shutdown(timeout_sec=1.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+        self.thread.join(timeout=2.0)
+
+    # -- helpers -----------------------------------------------------------------------
+
+    def clear(self):
+        with self.lock:
+            for messages in self.messages.values():
+                messages.clear()
+
+    def since(self, topic, t0):
+        with self.lock:
+            return [(t, m) for t, m in self.messages[topic] if t >= t0]
+
+    def latest(self, topic):
+        with self.lock:
+            return self.messages[topic][-1][1] if self.messages[topic] else None
+
+    def wait_for(self, predicate, timeout=10.0, what='condition'):
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            value = predicate()
+            if value:
+                return value
+            time.sleep(0.01)
+        raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+
+    def wait_ready(self, timeout=60.0):
+        """Wait until the node is up: messages arrive and its services answer."""
+        self.wait_for(lambda: self.latest('state') is not None, timeout, 'the first state')
+        assert self.reset_client.wait_for_service(timeout_sec=timeout)
+        assert self.pause_client.wait_for_service(timeout_sec=timeout)
+        assert self.params.wait_for_services(timeout_sec=timeout)
+        for pub in self.commands.values():
+            self.wait_for(lambda pub=pub: pub.get_subscription_count() > 0, timeout,
+                          'the command subscriptions')
+
+    def result(self, future, timeout=10.0):
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        assert done.wait(timeout), 'no response'
+        return future.result()
+
+    def pause(self, on):
+        res = self.result(self.pause_client.call_async(SetBool.Request(data=on)))
+        assert res.success, res.message
+        return float(re.search(r'clock ([0-9.]+) s', res.message).group(1))
+
+    def reset(self):
+        res = self.result(self.reset_client.call_async(Trigger.Request()))
+        assert res.success, res.message
+        return res
+
+    def set_parameters(self, **values):
+        params = [Parameter(name, value=value) for name, value in values.items()]
+        return self.result(self.params.set_parameters(params)).results
+
+    def set_ok(self, **values):
+        for name, result in zip(values, self.set_parameters(**values)):
+            assert result.successful, f'{name}: {result.reason}'
+
+    def publish(self, name, value):
+        self.commands[name].publish(Float64(data=float(value)))
+
+    def fresh_state(self, after_clock=None, timeout=5.0):
+        """Wait for a state message published after now (and stamped >= after_clock)."""
+        t0 = time.monotonic()
+
+        def ready():
+            for _, msg in self.since('state', t0):
+                if after_clock is None or stamp(msg) >= after_clock - 1e-9:
+                    return msg
+            return None
+        return self.wait_for(ready, timeout, 'a fresh state')
+
+    def restart(self, **params):
+        """Pause, set parameters, reset; return the frozen clock [s] (the new episode start)."""
+        clock = self.pause(True)
+        if params:
+            self.set_ok(**params)
+        self.reset()
+        return clock
+
+
+DEFAULTS = dict(initial_speed=4.6, initial_roll=0.0, initial_roll_rate=0.5, initial_steer=0.0,
+                initial_steer_rate=0.0, initial_yaw=0.0, initial_x=0.0, initial_y=0.0,
+                command_timeout=0.5, max_roll_torque=200.0, max_rear_wheel_torque=100.0,
+                max_steer_torque=20.0, fall_angle=math.pi / 4, on_fall='stop',
+                real_time_factor=1.0, publish_rate_hz=100.0)
+
+
+# ------------------------------------------------------------------------------------------
+# fixtures
+
+@pytest.fixture(scope='module')
+def core():
+    """A core Simulator of the same bicycle (also builds the model cache before the node)."""
+    return Simulator(bicycle_file('benchmark'), dt=1.0 / RATE)
+
+
+@pytest.fixture(scope='module')
+def bike(core, tmp_path_factory):
+    """One node process (defaults from config/bicycle_sim.yaml, plus /clock) and a probe."""
+    log = tmp_path_factory.mktemp('node') / 'node.log'
+    node = NodeProcess(log, ('publish_clock', 'true'),
+                       args=())
+    probe = Probe()
+    try:
+        probe.wait_ready()
+    except AssertionError:
+        code, _ = node.stop()
+        probe.close()
+        pytest.fail(f'the node did not come up (exit {code}):\n{node.log()}')
+    probe.process = node
+    yield probe
+    probe.close()
+    code, elapsed = node.stop(signal.SIGINT)
+    assert code == 0, node.log()
+
+
+@pytest.fixture
+def restore(bike):
+    """Put every live parameter back to its default and resume after the test."""
+    yield bike
+    bike.set_ok(**DEFAULTS)
+    bike.reset()
+    bike.pause(False)
+
+
+def predict(core, steps, every=1, steer_torque_cmd=0.0, pulse_steps=0, **initial):
+    """Run the core from ROS-signed initial conditions; return {step: ROS state (8, 8)}.
+
+    The ROS -> Moore signs are written out here independently of bicycle_sim.ros_conventions:
+    yaw, steer (and their rates) and y change sign, roll does not; a ROS steer command c is
+    the Moore steer torque T7 = -c.
+    """
+    s = {k[len('initial_'):]: v for k, v in {**DEFAULTS, **initial}.items()
+         if k.startswith('initial_')}
+    core.reset(speed=s['speed'], roll=s['roll'], roll_rate=s['roll_rate'], steer=-s['steer'],
+               steer_rate=-s['steer_rate'], yaw=-s['yaw'], x=s['x'], y=-s['y'])
+    signs = np.array([1, -1, -1, 1, -1, -1, -1, -1], dtype=float)
+    out = {0: (core.q * signs, core.u * signs)}
+    for k in range(1, steps + 1):
+        t7 = -steer_torque_cmd if k <= pulse_steps else 0.0
+        core.step(1, steer_torque=t7)
+        if k % every == 0:
+            out[k] = (core.q * signs, core.u * signs)
+    return out
+
+
+def episode_samples(probe, t_start, topic='state', t_clock0=0.0):
+    """(step since the episode start, msg) of samples received since t_start."""
+    out = []
+    for _, msg in probe.since(topic, t_start):
+        k = round((stamp(msg) - t_clock0) * RATE)
+        out.append((k, msg))
+    return out
+
+
+# ------------------------------------------------------------------------------------------
+# tests that need no running node
+
+def test_config_file_holds_every_default():
+    from bicycle_sim.node import PARAMETERS
+    data = yaml.safe_load((REPO / 'config' / 'bicycle_sim.yaml').read_text())
+    (key, section), = data.items()
+    assert key.endswith('bicycle_sim')
+    values = section['ros__parameters']
+    assert set(values) == {spec.name for spec in PARAMETERS}
+    for spec in PARAMETERS:
+        assert type(values[spec.name]) is type(spec.default), spec.name
+        assert values[spec.name] == pytest.approx(spec.default), spec.name
+        assert len(spec.description) > 20, spec.name
+        if type(spec.default) in (int, float):
+            assert re.search(r'\[[^\]]+\]', spec.description), f'{spec.name}: no unit'
+
+
+def test_invalid_bicycle_file_exits_non_zero_with_the_message(tmp_path):
+    bad = tmp_path / 'bad.yaml'
+    bad.write_text('parameterisation: benchmark\nparameters:\n  w: -1.0\n')
+    res = subprocess.run([node_executable(), '--ros-args', '-p', f'bicycle:={bad}'],
+                         capture_output=True, text=True, timeout=60, env=node_environment())
+    out = res.stdout + res.stderr
+    assert res.returncode != 0
+    assert 'Traceback' not in out
+    assert 'must be > 0' in out and 'missing benchmark parameters' in out and str(bad) in out
+
+
+@pytest.mark.parametrize('param, words', [
+    ('publish_rate_hz:=30.0', 'must be an integer'),
+    ('real_time_factor:=-1.0', 'out of range'),
+    ('on_fall:=explode', 'on_fall must be one of'),
+])
+def test_invalid_startup_parameters_exit_non_zero(param, words):
+    res = subprocess.run([node_executable(), '--ros-args', '-p', param], capture_output=True,
+                         text=True, timeout=60, env=node_environment())
+    assert res.returncode != 0
+    assert words in res.stdout + res.stderr
+    assert 'Traceback' not in res.stdout + res.stderr
+
+
+# ------------------------------------------------------------------------------------------
+# the running node
+
+def test_publication_rates_within_5_percent(bike):
+    t0 = time.monotonic()
+    time.sleep(3.0)
+    for topic in ('joint_states', 'state', 'pose', 'odom', 'markers', '/clock'):
+        samples = bike.since(topic, t0 + 0.5)
+        arrival = [t for t, _ in samples]
+        rate = (len(arrival) - 1) / (arrival[-1] - arrival[0])
+        assert rate == pytest.approx(PUBLISH, rel=0.05), topic
+        stamps = [stamp(m) for _, m in samples]
+        # Simulation time advances exactly one publication period per message.
+        assert np.allclose(np.diff(stamps), 1.0 / PUBLISH, atol=1e-9), topic
+    # The stamps follow the wall clock (real_time_factor 1) within 5 %.
+    samples = bike.since('state', t0 + 0.5)
+    wall = samples[-1][0] - samples[0][0]
+    sim = stamp(samples[-1][1]) - stamp(samples[0][1])
+    assert sim / wall == pytest.approx(1.0, rel=0.05)
+
+
+def test_joint_names_units_and_signs(bike, core):
+    msg = bike.fresh_state()
+    js = bike.latest('joint_states')
+    assert list(js.name) == JOINTS
+    assert len(js.position) == len(js.velocity) == len(js.effort) == 3
+    rr, rf = core.parameters['rr'], core.parameters['rf']
+    # rad/s: forward rolling at about 4.6 m/s is +v/r on both wheels (REP-103 signs).
+    assert js.velocity[0] == pytest.approx(4.6 / rr, rel=0.05)
+    assert js.velocity[2] == pytest.approx(4.6 / rf, rel=0.05)
+    # Positions in rad: their change over 0.1 s matches the velocity.
+    t0 = time.monotonic()
+    time.sleep(0.3)
+    samples = [m for _, m in bike.since('joint_states', t0)]
+    a, b = samples[0], samples[10]
+    dt = stamp(b) - stamp(a)
+    assert dt == pytest.approx(0.1, abs=1e-9)
+    for i in (0, 2):
+        rate = (b.position[i] - a.position[i]) / dt
+        assert rate == pytest.approx(0.5 * (a.velocity[i] + b.velocity[i]), rel=0.02)
+    assert list(msg.name) == STATE_NAMES
+    assert len(msg.position) == len(msg.velocity) == 8 and len(msg.effort) == 0
+
+
+def test_pose_advances_at_the_initial_speed_as_the_core_predicts(bike, core, restore):
+    t_clock0 = bike.restart(initial_roll_rate=0.0, initial_yaw=0.3, initial_x=1.0,
+                            initial_y=-2.0)
+    t_start = time.monotonic()
+    bike.pause(False)
+    time.sleep(1.2)
+    samples = [(k, m) for k, m in episode_samples(bike, t_start, 'pose', t_clock0) if k > 0]
+    odoms = [(k, m) for k, m in episode_samples(bike, t_start, 'odom', t_clock0) if k > 0]
+    assert len(samples) > 50
+    (k0, p0), (k1, p1) = samples[0], samples[-1]
+    dist = math.hypot(p1.pose.position.x - p0.pose.position.x,
+                      p1.pose.position.y - p0.pose.position.y)
+    assert dist / ((k1 - k0) / RATE) == pytest.approx(4.6, rel=1e-6)
+    # Heading 0.3 rad to the left: x and y both grow; exact positions from the core.
+    pred = predict(core, k1, initial_roll_rate=0.0, initial_yaw=0.3, initial_x=1.0,
+                   initial_y=-2.0)
+    for k, m in samples:
+        assert m.header.frame_id == 'odom'
+        q, _ = pred[k]
+        assert m.pose.position.x == pytest.approx(q[0], abs=1e-9)
+        assert m.pose.position.y == pytest.approx(q[1], abs=1e-9)
+        assert m.pose.position.z == pytest.approx(0.0, abs=1e-9)
+        o = m.pose.orientation
+        assert (o.x, o.y, o.z, o.w) == pytest.approx((0.0, 0.0, math.sin(0.15),
+                                                      math.cos(0.15)), abs=1e-9)
+    assert p1.pose.position.x > p0.pose.position.x and p1.pose.position.y > p0.pose.position.y
+    k, odom = odoms[-1]
+    assert odom.child_frame_id == 'base_link' and odom.header.frame_id == 'odom'
+    v = odom.twist.twist.linear
+    assert (v.x, v.y, v.z) == pytest.approx((4.6, 0.0, 0.0), abs=1e-9)
+
+
+def test_steer_torque_pulse_response_matches_the_core(bike, core, restore):
+    """A 2 N m steer-left pulse of 0.1 s: command_timeout shapes it exactly.
+
+    The command arrives while paused, so its timeout starts at the episode start; it acts for
+    exactly command_timeout of simulation time.
+    """
+    cmd, pulse = 2.0, 0.1
+    t_clock0 = bike.restart(initial_roll_rate=0.0, command_timeout=pulse)
+    bike.publish('steer_torque', cmd)
+    time.sleep(0.3)       # delivered (reliable, localhost) before the bicycle runs
+    t_start = time.monotonic()
+    bike.pause(False)
+    time.sleep(1.3)
+    states = [(k, m) for k, m in episode_samples(bike, t_start, 'state', t_clock0) if k > 0]
+    efforts = [(k, m.effort[1]) for k, m in episode_samples(bike, t_start, 'joint_states',
+                                                            t_clock0) if k > 0]
+    n = max(k for k, _ in states)
+    assert n >= 1000
+    pred = predict(core, n, steer_torque_cmd=cmd, pulse_steps=round(pulse * RATE),
+                   initial_roll_rate=0.0)
+    # The effort is the applied torque: +2 N m exactly during the pulse, then 0.
+    for k, effort in efforts:
+        assert effort == (cmd if k <= pulse * RATE else 0.0), k
+    roll_i, steer_i = STATE_NAMES.index('roll'), STATE_NAMES.index('steer')
+    for k, m in states:
+        q, u = pred[k]
+        assert m.position[roll_i] == pytest.approx(q[roll_i], abs=1e-9), k
+        assert m.position[steer_i] == pytest.approx(q[steer_i], abs=1e-9), k
+        assert m.velocity[roll_i] == pytest.approx(u[roll_i], abs=1e-8), k
+    # Sign and size: steering left (positive steer joint) makes the bicycle lean right
+    # (positive roll); the response is clearly above rounding.
+    k_end, at_end = min(states, key=lambda s: abs(s[0] - 100))
+    assert at_end.position[steer_i] > 0.01
+    assert max(m.position[roll_i] for _, m in states) > 0.01
+
+
+def test_command_timeout_and_rear_wheel_drive(bike, core, restore):
+    t_clock0 = bike.restart(initial_roll_rate=0.0, command_timeout=0.2)
+    t_start = time.monotonic()
+    bike.pause(False)
+    time.sleep(0.2)
+    bike.publish('rear_wheel_torque', 5.0)
+    time.sleep(0.8)
+    samples = episode_samples(bike, t_start, 'joint_states', t_clock0)
+    on = [k for k, m in samples if m.effort[0] != 0.0]
+    assert on, 'the command never acted'
+    assert all(m.effort[0] == 5.0 for k, m in samples if k in on)
+    # Active for 0.2 s of simulation time (to a publication period), then zero.
+    duration = (max(on) - min(on)) / RATE + 1.0 / PUBLISH
+    assert duration == pytest.approx(0.2, abs=1.01 / PUBLISH)
+    assert samples[-1][1].effort[0] == 0.0
+    # A positive rear wheel torque drives forward: the wheel speeds up, by the core's amount.
+    before = [m for k, m in samples if k < min(on)][-1]
+    after = samples[-1][1]
+    gain = after.velocity[0] - before.velocity[0]
+    core.reset(speed=4.6)
+    w0 = -core.u[5]
+    core.step(200, rear_wheel_torque=-5.0)
+    assert gain == pytest.approx(-core.u[5] - w0, rel=0.01)
+    assert gain > 0.0
+
+
+def test_nan_and_infinite_torques_are_dropped(bike, restore):
+    bike.set_ok(command_timeout=0.0)          # commands hold until replaced
+    bike.publish('steer_torque', 1.5)
+    bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 1.5, 5.0, 'effort 1.5')
+    for bad in (math.nan, math.inf, -math.inf):
+        bike.publish('steer_torque', bad)
+    time.sleep(0.3)
+    t0 = time.monotonic()
+    time.sleep(0.2)
+    samples = bike.since('joint_states', t0)
+    assert samples and all(m.effort[1] == 1.5 for _, m in samples)
+    assert all(math.isfinite(v) for _, m in samples for v in m.position)
+    assert 'non-finite steer_torque' in bike.process.log()
+    bike.publish('steer_torque', 0.0)
+
+
+def test_torque_commands_are_clamped(bike, restore):
+    bike.set_ok(max_steer_torque=2.0, max_roll_torque=1.0, command_timeout=0.0)
+    bike.publish('steer_torque', 5.0)
+    bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 2.0, 5.0, 'effort 2')
+    bike.publish('steer_torque', -7.0)
+    bike.wait_for(lambda: bike.latest('joint_states').effort[1] == -2.0, 5.0, 'effort -2')
+    assert re.search(r'steer_torque command -?\d+ N m clamped to \+/- 2 N m',
+                     bike.process.log())
+    bike.publish('steer_torque', 0.0)
+
+
+def test_reset_and_pause_services(bike, restore):
+    bike.set_ok(initial_x=3.0, initial_y=1.0, initial_yaw=-0.5)
+    bike.reset()
+    msg = bike.fresh_state()
+    clock0 = stamp(msg)
+    # Reset: back to the initial conditions (ROS signs), the clock does not go back.
+    frozen = bike.pause(True)
+    bike.reset()
+    time.sleep(0.1)
+    m = bike.fresh_state()
+    assert stamp(m) == pytest.approx(frozen, abs=1e-6) and stamp(m) >= clock0
+    named = dict(zip(m.name, m.position))
+    assert (named['x'], named['y'], named['yaw']) == pytest.approx((3.0, 1.0, -0.5), abs=1e-12)
+    # Paused: messages keep coming at the publication rate, with a frozen stamp and state.
+    t0 = time.monotonic()
+    time.sleep(1.0)
+    samples = bike.since('state', t0)
+    assert len(samples) == pytest.approx(PUBLISH, rel=0.1)
+    assert {stamp(s) for _, s in samples} == {stamp(m)}
+    assert all(list(s.position) == list(m.position) for _, s in samples)
+    # Resumed: it moves on from there.
+    bike.pause(False)
+    time.sleep(0.3)
+    later = bike.latest('state')
+    assert stamp(later) > stamp(m) + 0.2
+    assert dict(zip(later.name, later.position))['x'] > 3.0
+
+
+def test_parameters_are_described_and_bad_updates_refused(bike):
+    from bicycle_sim.node import PARAMETERS
+    names = [spec.name for spec in PARAMETERS]
+    descriptors = bike.result(bike.params.describe_parameters(names)).descriptors
+    for spec, d in zip(PARAMETERS, descriptors):
+        assert d.name == spec.name and d.description, spec.name
+        assert d.read_only == spec.read_only, spec.name
+        if spec.range is not None:
+            assert d.floating_point_range or d.integer_range, spec.name
+    kinds = {d.name: d.type for d in descriptors}
+    assert kinds['rate_hz'] == ParameterType.PARAMETER_INTEGER
+    assert kinds['bicycle'] == ParameterType.PARAMETER_STRING
+    read_only = {d.name for d in descriptors if d.read_only}
+    assert {'rate_hz', 'bicycle', 'frame_id', 'base_frame_id', 'publish_clock',
+            'duration'} <= read_only
+    refused = {
+        'publish_rate_hz': (30.0, 'integer'),
+        'real_time_factor': (-1.0, 'out of range'),
+        'rate_hz': (500, 'read-only'),
+        'on_fall': ('explode', 'on_fall must be one of'),
+        'max_steer_torque': (math.nan, 'range'),
+        'initial_speed': ('fast', 'type'),
+        'fall_angle': (3.0, 'out of range'),
+    }
+    for name, (value, words) in refused.items():
+        (result,) = bike.set_parameters(**{name: value})
+        assert not result.successful, name
+        assert words in result.reason, (name, result.reason)
+    # Nothing changed, and a valid update is taken live: 50 Hz publications.
+    t0 = time.monotonic()
+    bike.set_ok(publish_rate_hz=50.0)
+    try:
+        time.sleep(2.0)
+        arrival = [t for t, _ in bike.since('state', t0 + 0.5)]
+        assert (len(arrival) - 1) / (arrival[-1] - arrival[0]) == pytest.approx(50, rel=0.05)
+    finally:
+        bike.set_ok(publish_rate_hz=100.0)
+
+
+def test_fall_with_on_fall_stop(bike, restore):
+    bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0, on_fall='stop')
+    with bike.lock:
+        bike.fallen.clear()
+    bike.pause(False)
+    bike.wait_for(lambda: True in bike.fallen, 5.0, 'fallen = true')
+    time.sleep(0.2)
+    frozen = bike.fresh_state()
+    roll = dict(zip(frozen.name, frozen.position))['roll']
+    assert math.pi / 4 < roll < math.pi / 4 + 0.05
+    time.sleep(0.3)
+    later = bike.fresh_state()
+    assert stamp(later) == stamp(frozen) and list(later.position) == list(frozen.position)
+    log = bike.process.log()
+    match = re.search(r'fell at t = [0-9.]+ s .*roll = ([0-9.]+) rad.*on_fall=stop', log)
+    assert match and math.pi / 4 < float(match.group(1)) < math.pi / 4 + 0.05, log
+    # A late subscriber still gets the latched value.
+    late = []
+    sub = bike.node.create_subscription(
+        Bool, 'fallen', lambda m: late.append(m.data),
+        QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                   durability=DurabilityPolicy.TRANSIENT_LOCAL))
+    try:
+        bike.wait_for(lambda: late, 5.0, 'the latched fallen')
+        assert late[-1] is True
+    finally:
+        bike.node.destroy_subscription(sub)
+    bike.reset()
+    bike.wait_for(lambda: bike.fallen[-1] is False, 5.0, 'fallen = false after reset')
+
+
+def test_fall_with_on_fall_reset(bike, restore):
+    bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0, on_fall='reset')
+    with bike.lock:
+        bike.fallen.clear()
+    bike.pause(False)
+    bike.wait_for(lambda: bike.fallen[-2:] == [True, False], 5.0, 'fallen true then false')
+    m = bike.fresh_state()
+    assert abs(dict(zip(m.name, m.position))['roll']) < math.pi / 4
+
+
+def test_roll_torque_sign_and_a_failed_integration_stops_until_reset(bike, restore):
+    """+200 N m roll torque (about x forward: leans right) until the model cannot go on."""
+    bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0, fall_angle=1.55,
+                 command_timeout=0.0)
+    bike.publish('roll_torque', 200.0)
+    time.sleep(0.3)
+    t0 = time.monotonic()
+    bike.pause(False)
+    bike.wait_for(lambda: 'integration failed' in bike.process.log(), 10.0,
+                  'the integration failure')
+    rolls = [dict(zip(m.name, m.position))['roll'] for _, m in bike.since('state', t0)]
+    assert rolls[5] > 0.3               # leans right first
+    time.sleep(0.2)
+    frozen = bike.fresh_state()
+    time.sleep(0.2)
+    later = bike.fresh_state()
+    assert stamp(later) == stamp(frozen)   # stopped
+    assert all(math.isfinite(v) for v in later.position)
+    bike.wait_for(lambda: {kv.key: kv.value for kv in bike.latest('diagnostics').status[0]
+                           .values}['state'] == 'diverged', 3.0, 'diagnostics: diverged')
+    bike.reset()
+    bike.wait_for(lambda: stamp(bike.fresh_state()) > stamp(later), 3.0, 'running again')
+
+
+def test_as_fast_as_possible(bike, restore):
+    bike.set_ok(real_time_factor=0.0)
+    t0 = time.monotonic()
+    time.sleep(1.5)
+    clocks = bike.since('/clock', t0 + 0.3)
+    (ta, a), (tb, b) = clocks[0], clocks[-1]
+    sim = (b.clock.sec - a.clock.sec) + 1e-9 * (b.clock.nanosec - a.clock.nanosec)
+    assert sim / (tb - ta) > 2.0
+    stamps = [c.clock.sec + 1e-9 * c.clock.nanosec for _, c in clocks]
+    assert np.all(np.diff(stamps) > 0)
+
+
+def test_markers(bike, core):
+    msg = bike.latest('markers')
+    keys = [(m.ns, m.id) for m in msg.markers]
+    assert len(set(keys)) == len(keys)
+    assert set(keys) >= {('wheels', 0), ('wheels', 1), ('frame', 0), ('frame', 1), ('frame', 2),
+                         ('mass_centres', 0), ('mass_centres', 1)}
+    markers = {(m.ns, m.id): m for m in msg.markers}
+    for m in msg.markers:
+        assert m.header.frame_id == 'odom' and m.action == Marker.ADD
+        assert m.color.a > 0 and m.scale.x > 0 and m.scale.y > 0 and m.scale.z > 0
+    rr = core.parameters['rr']
+    wheel = markers[('wheels', 0)]
+    assert wheel.type == Marker.CYLINDER
+    assert wheel.scale.x == pytest.approx(2 * rr)
+    assert wheel.pose.position.z == pytest.approx(rr, abs=0.05)   # above the ground
+    # The rear frame member starts at the rear wheel centre.
+    frame = markers[('frame', 0)]
+    half = frame.scale.z / 2
+    from bicycle_sim.ros_conventions import rotation_from_quaternion
+    o = frame.pose.orientation
+    axis = rotation_from_quaternion([o.x, o.y, o.z, o.w])[:, 2]
+    start = np.array([frame.pose.position.x, frame.pose.position.y,
+                      frame.pose.position.z]) - half * axis
+    centre = np.array([wheel.pose.position.x, wheel.pose.position.y, wheel.pose.position.z])
+    assert np.allclose(start, centre, atol=1e-9)
+    assert frame.scale.z == pytest.approx(core.parameters['d1'], rel=1e-9)
+
+
+def test_diagnostics_report_the_loop_statistics(bike):
+    msg = bike.wait_for(lambda: bike.latest('diagnostics'), 5.0, 'diagnostics')
+    values = {kv.key: kv.value for kv in msg.status[0].values}
+    for key in ('sim_time', 'steps', 'missed_deadlines', 'lateness_p50_us', 'lateness_p99_us',
+                'lateness_max_us', 'cpu_percent', 'real_time_factor', 'lag_us', 'state'):
+        assert key in values
+    assert int(values['steps']) > 0
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
+def test_clean_shutdown_on_signal(tmp_path, core, sig):
+    node = NodeProcess(tmp_path / 'node.log', ('duration', '30.0'))
+    deadline = time.monotonic() + 60
+    while 'publishing at' not in node.log() and time.monotonic() < deadline:
+        assert node.proc.poll() is None, node.log()
+        time.sleep(0.05)
+    time.sleep(0.5)
+    code, elapsed = node.stop(sig)
+    log = node.log()
+    assert code == 0, log
+    assert elapsed < 1.0
+    assert 'Traceback' not in log
+    assert 'loop statistics' in log
