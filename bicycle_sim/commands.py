@@ -31,14 +31,19 @@ class TorqueCommands:
         self._stamp = dict.fromkeys(NAMES)
 
     def receive(self, name, value, clock_ns):
-        """Take a command received at clock_ns; return a warning text, or None if taken as is."""
+        """Take a command received at clock_ns.
+
+        Return None if it was taken as it is, else (kind, warning text) with kind 'dropped'
+        (non-finite) or 'clamped'.
+        """
         value = float(value)
         if not math.isfinite(value):
-            return f'dropped non-finite {name} command {value!r}; the previous value stays'
+            return 'dropped', (f'dropped non-finite {name} command {value!r}; the previous '
+                               'value stays')
         warning = None
         limit = self.limits[name]
         if abs(value) > limit:
-            warning = f'{name} command {value:g} N m clamped to +/- {limit:g} N m'
+            warning = 'clamped', f'{name} command {value:g} N m clamped to +/- {limit:g} N m'
             value = math.copysign(limit, value)
         self._value[name] = value
         self._stamp[name] = int(clock_ns)

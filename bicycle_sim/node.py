@@ -56,13 +56,11 @@ run``.
 """
 
 import math
-import os
+import pathlib
 import sys
 import threading
 import time
-from typing import NamedTuple
 
-from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
@@ -74,17 +72,24 @@ from rclpy.exceptions import ParameterException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.serialization import serialize_message
 from rclpy.task import Future
 from rosgraph_msgs.msg import Clock as ClockMsg
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import SetBool, Trigger
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 
 from bicycle_sim import IntegrationError, ParameterError, Simulator
 from bicycle_sim import ros_conventions as rc
-from bicycle_sim.parameters import bicycle_file
+from bicycle_sim.commands import NAMES as COMMAND_NAMES, TorqueCommands
+from bicycle_sim.recording import McapRecorder, qos_profile, RecordingError
+from bicycle_sim.ros_messages import (BicycleMessages, COMMAND_TYPE, Snapshot, STATE_TOPICS,
+                                      stamp)
+from bicycle_sim.runs import run_metadata
 from bicycle_sim.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
+from bicycle_sim.settings import (INITIAL as _INITIAL, ON_FALL_CHOICES, PARAMETERS,  # noqa: F401
+                                  SPECS as _SPECS, ParameterSpec, publish_ratio, resolve_bicycle)
 
 NODE_NAME = 'bicycle_sim'
 #: Busy-wait this long [s] before each deadline after sleeping (trades CPU for lateness).
@@ -95,71 +100,6 @@ MAX_LAG = 0.5
 #: the stepping thread waiting (Python's default is 5 ms).
 SWITCH_INTERVAL = 200e-6
 _THROTTLE = 1.0  # s between repeated warnings
-
-
-class ParameterSpec(NamedTuple):
-    """One ROS parameter of the node."""
-
-    name: str
-    default: object
-    description: str          # with unit and sign convention
-    range: tuple = None       # (from, to) inclusive, for numbers
-    read_only: bool = False
-
-
-_PI = math.pi
-#: Every parameter of the node.  Initial conditions use REP-103 signs (see ros_conventions).
-PARAMETERS = (
-    ParameterSpec('rate_hz', 1000, 'Integration rate [Hz]; the fixed step is 1/rate_hz s.',
-                  (10, 100000), read_only=True),
-    ParameterSpec('publish_rate_hz', 100.0, 'Publication rate [Hz] of joint_states, pose, odom, '
-                  'state, markers and /clock; rate_hz / publish_rate_hz must be an integer.',
-                  (0.1, 100000.0)),
-    ParameterSpec('real_time_factor', 1.0, 'Simulation seconds per wall-clock second [-]; '
-                  '0 = as fast as possible.', (0.0, 1000.0)),
-    ParameterSpec('bicycle', 'benchmark', 'Bicycle parameter file: a path to a YAML file, or '
-                  'the name of one shipped in share/bicycle_sim/config/bicycles (benchmark, '
-                  'benchmark_moore).', read_only=True),
-    ParameterSpec('initial_speed', 4.6, 'Initial forward speed of the rear contact point '
-                  '[m/s] (applied at start-up and on reset).', (-50.0, 50.0)),
-    ParameterSpec('initial_roll', 0.0, 'Initial roll [rad], about x forward: positive leans '
-                  'right.', (-1.5, 1.5)),
-    ParameterSpec('initial_roll_rate', 0.5, 'Initial roll rate [rad/s], positive leaning '
-                  'right.', (-50.0, 50.0)),
-    ParameterSpec('initial_steer', 0.0, 'Initial steer_joint angle [rad], about the steer axis '
-                  'pointing up: positive steers left.', (-1.5, 1.5)),
-    ParameterSpec('initial_steer_rate', 0.0, 'Initial steer_joint rate [rad/s], positive '
-                  'steering left.', (-50.0, 50.0)),
-    ParameterSpec('initial_yaw', 0.0, 'Initial heading [rad] in odom, about z up: positive '
-                  'turns left.', (-2.0 * _PI, 2.0 * _PI)),
-    ParameterSpec('initial_x', 0.0, 'Initial rear contact point x [m] in odom.', (-1e6, 1e6)),
-    ParameterSpec('initial_y', 0.0, 'Initial rear contact point y [m] in odom (left).',
-                  (-1e6, 1e6)),
-    ParameterSpec('command_timeout', 0.5, 'A torque topic silent for this long [s] of '
-                  'simulation time counts as zero; 0 = commands never time out.',
-                  (0.0, 3600.0)),
-    ParameterSpec('max_roll_torque', 200.0, 'roll_torque commands are clamped to '
-                  '+/- this [N m].', (0.0, 1e5)),
-    ParameterSpec('max_rear_wheel_torque', 100.0, 'rear_wheel_torque commands are clamped to '
-                  '+/- this [N m].', (0.0, 1e5)),
-    ParameterSpec('max_steer_torque', 20.0, 'steer_torque commands are clamped to '
-                  '+/- this [N m].', (0.0, 1e5)),
-    ParameterSpec('fall_angle', _PI / 4.0, '|roll| beyond this [rad] is a fall.', (0.01, 1.55)),
-    ParameterSpec('on_fall', 'stop', 'What a fall does: "stop" (the bicycle stops until '
-                  'reset) or "reset" (back to the initial conditions at once).'),
-    ParameterSpec('publish_clock', False, 'Publish the simulation time on /clock '
-                  '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
-    ParameterSpec('frame_id', 'odom', 'Fixed frame of pose, odom and markers.',
-                  read_only=True),
-    ParameterSpec('base_frame_id', 'base_link', 'Child frame of odom (the rear frame at the '
-                  'rear contact point).', read_only=True),
-    ParameterSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
-                  '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
-)
-_SPECS = {spec.name: spec for spec in PARAMETERS}
-ON_FALL_CHOICES = ('stop', 'reset')
-_INITIAL = ('speed', 'roll', 'roll_rate', 'steer', 'steer_rate', 'yaw', 'x', 'y')
-_COMMANDS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
 
 
 def parameter_descriptor(spec):
@@ -178,40 +118,8 @@ def parameter_descriptor(spec):
     return descriptor
 
 
-def publish_ratio(rate_hz, publish_rate_hz):
-    """Return the integer steps per publication, or raise ValueError naming the bad values."""
-    if not (math.isfinite(publish_rate_hz) and 0.0 < publish_rate_hz <= rate_hz):
-        raise ValueError(f'publish_rate_hz must be in (0, rate_hz = {rate_hz}] Hz, '
-                         f'got {publish_rate_hz!r}')
-    ratio = rate_hz / publish_rate_hz
-    if abs(ratio - round(ratio)) > 1e-9 * ratio:
-        raise ValueError(f'rate_hz / publish_rate_hz must be an integer, got {rate_hz} / '
-                         f'{publish_rate_hz!r} = {ratio:.6g}')
-    return int(round(ratio))
-
-
-def resolve_bicycle(value):
-    """Return the parameter file path of the ``bicycle`` parameter (a path or a shipped name)."""
-    value = str(value).strip()
-    if not value:
-        raise ValueError('bicycle must name a parameter file, got an empty string')
-    if os.sep in value or os.path.exists(value):
-        return value
-    return str(bicycle_file(value))
-
-
 class StartupError(Exception):
     """The node cannot start (bad parameters or bicycle file); the message says why."""
-
-
-class _Command:
-    """The latest value of one torque topic (ROS sign, clamped) and when it arrived [ns]."""
-
-    __slots__ = ('value', 'stamp')
-
-    def __init__(self):
-        self.value = 0.0
-        self.stamp = None   # simulation clock [ns] at receipt; None: no command
 
 
 class BicycleSimNode(Node):
@@ -241,17 +149,13 @@ class BicycleSimNode(Node):
         except (ValueError, OSError) as exc:
             raise StartupError(str(exc)) from None
         self._settings = p
-        # The constructor leaves the bicycle upright and straight: its pitch is the offset
-        # that makes base_link's nominal orientation the identity.
-        self._nominal_pitch = float(self._sim.q[4])
-        self._frame_id = p['frame_id']
-        self._base_frame_id = p['base_frame_id']
-        sp = self._sim.parameters
-        self._wheel_radius = (sp['rr'], sp['rf'])
-        self._d2 = sp['d2']
+        # Built while the bicycle is upright and straight (as the Simulator constructor leaves
+        # it): its pitch is the offset that makes base_link's nominal orientation the identity.
+        self._messages = BicycleMessages(self._sim, p['frame_id'], p['base_frame_id'])
 
         self._lock = threading.RLock()
-        self._commands = {name: _Command() for name in _COMMANDS}
+        self._commands = TorqueCommands({n: p['max_' + n] for n in COMMAND_NAMES},
+                                        _timeout_ns(p['command_timeout']))
         self._paused = False
         self._fallen = False
         self._diverged = False
@@ -271,16 +175,15 @@ class BicycleSimNode(Node):
         qos = QoSProfile(depth=10)
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self._pub_joints = self.create_publisher(JointState, 'joint_states', qos)
-        self._pub_pose = self.create_publisher(PoseStamped, 'pose', qos)
-        self._pub_odom = self.create_publisher(Odometry, 'odom', qos)
-        self._pub_state = self.create_publisher(JointState, 'state', qos)
-        self._pub_markers = self.create_publisher(MarkerArray, 'markers', qos)
+        types = {'joint_states': JointState, 'state': JointState, 'pose': PoseStamped,
+                 'odom': Odometry, 'markers': MarkerArray}
+        self._state_publishers = {topic: self.create_publisher(types[topic], topic, qos)
+                            for topic in STATE_TOPICS}
         self._pub_fallen = self.create_publisher(Bool, 'fallen', latched)
         self._pub_diagnostics = self.create_publisher(DiagnosticArray, 'diagnostics', qos)
         self._pub_clock = (self.create_publisher(ClockMsg, '/clock', qos)
                            if p['publish_clock'] else None)
-        for name in _COMMANDS:
+        for name in COMMAND_NAMES:
             self.create_subscription(Float64, name,
                                      lambda msg, name=name: self._on_command(name, msg), qos)
         self.create_service(Trigger, 'reset', self._on_reset)
@@ -298,8 +201,10 @@ class BicycleSimNode(Node):
         if p['duration'] > 0.0:
             self._duration_timer = self.create_timer(p['duration'], self._on_duration,
                                                      clock=steady)
+        self._recorder = None
+        if p['record']:
+            self._start_recording(p['record'], qos, latched)
         self._publish_fallen()
-        self._messages = self._make_messages()
 
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._loop, name='bicycle_sim_step', daemon=True)
@@ -310,6 +215,30 @@ class BicycleSimNode(Node):
             + (', /clock' if self._pub_clock else '')
             + (f', stopping after {p["duration"]:g} s' if p['duration'] > 0.0 else ''))
         self._thread.start()
+
+    def _start_recording(self, target, qos, latched):
+        path = pathlib.Path(target).expanduser()
+        if path.suffix != '.mcap':
+            path = path / time.strftime('%Y%m%d-%H%M%S.mcap')
+        if not path.parent.is_dir():
+            raise StartupError(f'record: directory does not exist: {path.parent}')
+        topics = {t: (STATE_TOPICS[t], qos) for t in STATE_TOPICS}
+        topics |= {'fallen': ('std_msgs/msg/Bool', latched),
+                   'diagnostics': ('diagnostic_msgs/msg/DiagnosticArray', qos)}
+        topics |= {name: (COMMAND_TYPE, qos) for name in COMMAND_NAMES}
+        if self._pub_clock is not None:
+            topics['/clock'] = ('rosgraph_msgs/msg/Clock', qos)
+        self._record_names = {t: self.resolve_topic_name(t) for t in topics}
+        settings = {k: v for k, v in self._settings.items() if k != 'record'}
+        try:
+            recorder = McapRecorder(path, run_metadata(self._sim, settings, 'node',
+                                                       self._clock_ns))
+            for topic, (msgtype, profile) in topics.items():
+                recorder.add_topic(self._record_names[topic], msgtype, _rosbag2_qos(profile))
+        except RecordingError as exc:
+            raise StartupError(f'record: {exc}') from None
+        self._recorder = recorder
+        self.get_logger().info(f'recording to {path}')
 
     # --------------------------------------------------------------------------------------
     # life cycle
@@ -324,6 +253,10 @@ class BicycleSimNode(Node):
             self._thread.join(timeout=2.0)
             summary = 'loop statistics: ' + ', '.join(
                 f'{key}={value}' for key, value in self.statistics().items())
+        recorder, self._recorder = getattr(self, '_recorder', None), None
+        if recorder is not None:
+            recorder.close()
+            summary = (summary or '') + f'; recording closed: {recorder.path}'
         result = super().destroy_node()
         if summary is not None:
             # Not the node's logger: after SIGINT its /rosout publisher is gone.
@@ -348,8 +281,7 @@ class BicycleSimNode(Node):
         """Reset to the initial conditions; ValueError leaves everything unchanged."""
         self._sim.reset(**self._initial_conditions())
         self._clock_offset_ns = self._clock_ns
-        for command in self._commands.values():
-            command.value, command.stamp = 0.0, None
+        self._commands.clear()
         self._fallen = False
         self._diverged = False
 
@@ -361,27 +293,12 @@ class BicycleSimNode(Node):
 
     def _active_torques(self):
         """Return the ROS command values in force now and how many steps they stay so."""
-        now = self._clock_ns
-        timeout_ns = int(round(self._settings['command_timeout'] * 1e9))
-        values = []
-        steps = None
-        for name in _COMMANDS:
-            command = self._commands[name]
-            if command.stamp is None:
-                values.append(0.0)
-                continue
-            if timeout_ns == 0:
-                values.append(command.value)
-                continue
-            expiry = command.stamp + timeout_ns - self._clock_offset_ns
-            if expiry <= now - self._clock_offset_ns:
-                values.append(0.0)
-                continue
-            values.append(command.value)
-            # First step count n with clock(n) >= expiry (integer maths, exact).
-            n = -(-expiry * self._rate_hz // 1_000_000_000) - self._sim.steps
-            steps = max(1, n) if steps is None else min(steps, max(1, n))
-        return values, steps
+        values, change = self._commands.active(self._clock_ns)
+        if change is None:
+            return values, None
+        # First step count n with clock(n) >= change (integer maths, exact).
+        n = -(-(change - self._clock_offset_ns) * self._rate_hz // 1_000_000_000)
+        return values, max(1, n - self._sim.steps)
 
     def _advance(self, n):
         """Run ``n`` steps if the bicycle is running (under the lock)."""
@@ -467,120 +384,29 @@ class BicycleSimNode(Node):
     # --------------------------------------------------------------------------------------
     # publishing
 
-    def _stamp(self, clock_ns):
-        return Time(sec=clock_ns // 1_000_000_000, nanosec=clock_ns % 1_000_000_000)
-
-    def _make_messages(self):
-        """Pre-build the messages whose structure never changes (filled in by _publish)."""
-        joints = JointState()
-        joints.name = list(rc.JOINT_NAMES)
-        state = JointState()
-        state.name = list(rc.STATE_NAMES)
-        pose = PoseStamped()
-        pose.header.frame_id = self._frame_id
-        odom = Odometry()
-        odom.header.frame_id = self._frame_id
-        odom.child_frame_id = self._base_frame_id
-        markers = MarkerArray()
-        rr, rf = self._wheel_radius
-        width = 0.04
-        specs = [  # namespace, id, type, scale, rgba
-            ('wheels', 0, Marker.CYLINDER, (2 * rr, 2 * rr, width), (0.15, 0.15, 0.15, 0.9)),
-            ('wheels', 1, Marker.CYLINDER, (2 * rf, 2 * rf, width), (0.15, 0.15, 0.15, 0.9)),
-            ('spokes', 0, Marker.CUBE, (1.9 * rr, width + 0.01, 0.02), (0.9, 0.9, 0.9, 1.0)),
-            ('spokes', 1, Marker.CUBE, (1.9 * rf, width + 0.01, 0.02), (0.9, 0.9, 0.9, 1.0)),
-            ('frame', 0, Marker.CYLINDER, (0.03, 0.03, 1.0), (0.8, 0.1, 0.1, 1.0)),
-            ('frame', 1, Marker.CYLINDER, (0.03, 0.03, 1.0), (0.1, 0.3, 0.8, 1.0)),
-            ('frame', 2, Marker.CYLINDER, (0.03, 0.03, 1.0), (0.1, 0.3, 0.8, 1.0)),
-            ('mass_centres', 0, Marker.SPHERE, (0.12, 0.12, 0.12), (0.8, 0.1, 0.1, 0.8)),
-            ('mass_centres', 1, Marker.SPHERE, (0.07, 0.07, 0.07), (0.1, 0.3, 0.8, 0.8)),
-            ('mass_centres', 2, Marker.SPHERE, (0.05, 0.05, 0.05), (0.9, 0.6, 0.1, 0.8)),
-            ('mass_centres', 3, Marker.SPHERE, (0.05, 0.05, 0.05), (0.9, 0.6, 0.1, 0.8)),
-        ]
-        for ns, marker_id, kind, scale, rgba in specs:
-            m = Marker()
-            m.header.frame_id = self._frame_id
-            m.ns, m.id, m.type, m.action = ns, marker_id, kind, Marker.ADD
-            m.scale.x, m.scale.y, m.scale.z = map(float, scale)
-            m.color.r, m.color.g, m.color.b, m.color.a = rgba
-            m.pose.orientation.w = 1.0
-            markers.markers.append(m)
-        return {'joints': joints, 'state': state, 'pose': pose, 'odom': odom,
-                'markers': markers, 'clock': ClockMsg()}
-
     def _snapshot(self):
         with self._lock:
-            sim = self._sim
-            return (self._clock_ns, sim.q, sim.u, sim.torques, sim.points(), sim.body_poses())
+            return Snapshot(self._sim, self._clock_ns)
 
     def _publish(self):
-        """Publish the current state on every topic (called by the stepping thread)."""
-        clock_ns, q, u, torques, points, bodies = self._snapshot()
-        stamp = self._stamp(clock_ns)
-        m = self._messages
-
-        joints = m['joints']
-        joints.header.stamp = stamp
-        joints.position = rc.joint_positions(q).tolist()
-        joints.velocity = rc.joint_velocities(u).tolist()
-        joints.effort = rc.joint_efforts(torques['rear_wheel_torque'],
-                                         torques['steer_torque']).tolist()
-        state = m['state']
-        state.header.stamp = stamp
-        positions, velocities = rc.state_to_ros(q, u)
-        state.position = positions.tolist()
-        state.velocity = velocities.tolist()
-
-        position = rc.position_to_ros(points['rear_contact'])
-        rotation = rc.base_rotation(bodies['rear_frame'][1], self._nominal_pitch)
-        quaternion = rc.quaternion_from_rotation(rotation)
-        pose = m['pose']
-        pose.header.stamp = stamp
-        _set_pose(pose.pose, position, quaternion)
-        odom = m['odom']
-        odom.header.stamp = stamp
-        _set_pose(odom.pose.pose, position, quaternion)
-        velocity = rc.position_to_ros([u[0], u[1], 0.0])
-        omega = rc.position_to_ros(rc.rear_frame_angular_velocity(q[2], q[3], u[2], u[3], u[4]))
-        linear, angular = rc.base_twist(rotation, velocity, omega)
-        _set_vector(odom.twist.twist.linear, linear)
-        _set_vector(odom.twist.twist.angular, angular)
-
-        markers = m['markers'].markers
-        for marker in markers:
-            marker.header.stamp = stamp
-        for index, body in ((0, 'rear_wheel'), (1, 'front_wheel')):
-            centre, rotation = bodies[body]
-            centre = rc.position_to_ros(centre)
-            rotation = rc.rotation_to_ros(rotation)
-            _set_pose(markers[index].pose, centre,
-                      rc.quaternion_from_rotation(rc.wheel_marker_rotation(rotation)))
-            _set_pose(markers[2 + index].pose, centre, rc.quaternion_from_rotation(rotation))
-        steer_axis = points['steer_axis_point']
-        fork_top = steer_axis + self._d2 * bodies['front_frame'][1][:, 2]
-        for index, (a, b) in enumerate(((points['rear_wheel_centre'], steer_axis),
-                                        (steer_axis, fork_top),
-                                        (fork_top, points['front_wheel_centre']))):
-            centre, quat, length = rc.cylinder_between(rc.position_to_ros(a),
-                                                       rc.position_to_ros(b))
-            marker = markers[4 + index]
-            _set_pose(marker.pose, centre, quat)
-            marker.scale.z = max(length, 1e-3)
-        for index, body in enumerate(('rear_frame', 'front_frame', 'rear_wheel', 'front_wheel')):
-            _set_pose(markers[7 + index].pose, rc.position_to_ros(bodies[body][0]), None)
-
-        self._pub_joints.publish(joints)
-        self._pub_state.publish(state)
-        self._pub_pose.publish(pose)
-        self._pub_odom.publish(odom)
-        self._pub_markers.publish(m['markers'])
+        """Publish (and record) the current state on every topic (the stepping thread)."""
+        snap = self._snapshot()
+        for topic, msg in self._messages.update(snap).items():
+            self._state_publishers[topic].publish(msg)
+            self._record(topic, msg, snap.clock_ns)
         if self._pub_clock is not None:
-            clock = m['clock']
-            clock.clock = stamp
-            self._pub_clock.publish(clock)
+            self._pub_clock.publish(self._messages.clock)
+            self._record('/clock', self._messages.clock, snap.clock_ns)
+
+    def _record(self, topic, msg, clock_ns):
+        """Add a message to the recording (if any) with the simulation clock as its time."""
+        if self._recorder is not None:
+            self._recorder.write(self._record_names[topic], serialize_message(msg), clock_ns)
 
     def _publish_fallen(self):
-        self._pub_fallen.publish(Bool(data=self._fallen))
+        msg = Bool(data=self._fallen)
+        self._pub_fallen.publish(msg)
+        self._record('fallen', msg, self._clock_ns)
 
     def statistics(self):
         """Loop statistics (the diagnostics values) as a dict."""
@@ -627,26 +453,26 @@ class BicycleSimNode(Node):
             status.level, status.message = DiagnosticStatus.OK, values['state']
         status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
         msg = DiagnosticArray(status=[status])
-        msg.header.stamp = self._stamp(clock_ns)
+        msg.header.stamp = stamp(clock_ns)
         self._pub_diagnostics.publish(msg)
+        self._record('diagnostics', msg, clock_ns)
 
     # --------------------------------------------------------------------------------------
     # callbacks (executor thread)
 
     def _on_command(self, name, msg):
-        value = msg.data
-        if not math.isfinite(value):
-            self.get_logger().warn(f'dropped non-finite {name} command {value!r}; the '
-                                   'previous value stays', throttle_duration_sec=_THROTTLE)
-            return
-        limit = self._settings['max_' + name]
-        if abs(value) > limit:
-            self.get_logger().warn(f'{name} command {value:g} N m clamped to +/- {limit:g} N m',
-                                   throttle_duration_sec=_THROTTLE)
-            value = math.copysign(limit, value)
         with self._lock:
-            command = self._commands[name]
-            command.value, command.stamp = float(value), self._clock_ns
+            clock_ns = self._clock_ns
+            warning = self._commands.receive(name, msg.data, clock_ns)
+            self._record(name, msg, clock_ns)   # as received, at the clock it took effect
+        # One call site per kind: rclpy throttles per call site.
+        if warning is None:
+            return
+        kind, text = warning
+        if kind == 'dropped':
+            self.get_logger().warn(text, throttle_duration_sec=_THROTTLE)
+        else:
+            self.get_logger().warn(text, throttle_duration_sec=_THROTTLE)
 
     def _on_reset(self, request, response):
         with self._lock:
@@ -700,6 +526,9 @@ class BicycleSimNode(Node):
             if param.name in settings:
                 settings[param.name] = param.value
         self._settings = settings
+        with self._lock:
+            self._commands.limits = {n: settings['max_' + n] for n in COMMAND_NAMES}
+            self._commands.timeout_ns = _timeout_ns(settings['command_timeout'])
         for param in parameters:
             if param.name == 'publish_rate_hz':
                 self._ratio = publish_ratio(self._rate_hz, param.value)
@@ -707,15 +536,15 @@ class BicycleSimNode(Node):
                 self._pending_rtf = float(param.value)
 
 
-def _set_pose(pose, position, quaternion):
-    pose.position.x, pose.position.y, pose.position.z = map(float, position)
-    if quaternion is not None:
-        o = pose.orientation
-        o.x, o.y, o.z, o.w = map(float, quaternion)
+def _timeout_ns(seconds):
+    return int(round(float(seconds) * 1e9))
 
 
-def _set_vector(vector, values):
-    vector.x, vector.y, vector.z = map(float, values)
+def _rosbag2_qos(profile):
+    """rosbag2's dict form of an rclpy QoSProfile (depth, reliability, durability)."""
+    return qos_profile(depth=profile.depth, reliability=profile.reliability.name.lower(),
+                       durability=profile.durability.name.lower(),
+                       history=profile.history.name.lower())
 
 
 def main(args=None):

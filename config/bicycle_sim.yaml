@@ -27,4 +27,5 @@
     publish_clock: false           # publish /clock (read-only)
     frame_id: odom                 # (read-only)
     base_frame_id: base_link       # (read-only)
+    record: ''                     # MCAP file (*.mcap) or directory for <timestamp>.mcap; '' = off (read-only)
     duration: 0.0                  # stop after this many wall-clock seconds; 0 = run forever (read-only)
