@@ -35,6 +35,7 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     The run ends early when |roll| exceeds fall_angle [rad] (a fall) or the model cannot be
     evaluated any more.
 
+    Initial conditions in the model's (Moore) signs.
     Keys: duration_s, steps, wall_s, real_time_factor, backend, final (state by name),
     max_abs_roll_rad, max_abs_steer_rad, distance_m, energy_relative_change,
     max_holonomic_residual_m, max_nonholonomic_residual_m_s, fell, fall_time_s.
@@ -121,9 +122,33 @@ def _cmd_generate(args):
 
 
 def _cmd_simulate(args):
+    from bicycle_sim import ros_conventions as rc
+    if args.output:
+        from bicycle_sim import headless
+        rate_hz = 1.0 / args.dt
+        if abs(rate_hz - round(rate_hz)) > 1e-9 * rate_hz:
+            raise ValueError(f'--dt must be 1/N s for a whole number N with --output, '
+                             f'got {args.dt!r}')
+        overrides = {'rate_hz': int(round(rate_hz)), 'initial_speed': args.speed,
+                     'initial_roll_rate': args.roll_rate, 'initial_roll': args.roll,
+                     'initial_steer': args.steer, 'initial_steer_rate': args.steer_rate,
+                     'fall_angle': args.fall_angle, 'publish_rate_hz': args.publish_rate}
+        if args.parameters:
+            overrides['bicycle'] = args.parameters
+        result = headless.simulate_to_mcap(args.output, args.duration, overrides,
+                                           args.torques,
+                                           progress=sys.stderr.isatty() and not args.quiet)
+        fell = f', fell at {result["fall_time_s"]:.3f} s' if result['fell'] else ''
+        print(f"wrote {result['output']}: {result['duration_s']:.3f} s simulated, "
+              f"{result['messages']} messages{fell}")
+        return 0
+    if args.torques:
+        raise ValueError('--torques needs --output (torques are applied to recorded runs)')
+    ic = rc.initial_conditions_to_moore(args.speed, args.roll, args.steer, args.roll_rate,
+                                        args.steer_rate, 0.0, 0.0, 0.0)
     summary = simulate_summary(duration=args.duration, dt=args.dt, parameters=args.parameters,
-                               speed=args.speed, roll_rate=args.roll_rate, roll=args.roll,
-                               steer=args.steer, steer_rate=args.steer_rate,
+                               speed=ic['speed'], roll_rate=ic['roll_rate'], roll=ic['roll'],
+                               steer=ic['steer'], steer_rate=ic['steer_rate'],
                                fall_angle=args.fall_angle)
     print(format_summary(summary))
     return 0
@@ -178,18 +203,26 @@ def build_parser():
     sub = parser.add_subparsers(dest='command', required=True)
     gen = sub.add_parser('generate', help='derive, generate and compile the model code cache')
     gen.set_defaults(func=_cmd_generate)
-    sim = sub.add_parser('simulate', help='headless simulation without torques')
+    sim = sub.add_parser('simulate', help='headless simulation (no ROS graph); initial '
+                         'conditions in REP-103 signs, as the node parameters')
     sim.add_argument('--duration', type=positive_float, default=10.0, help='[s] (10)')
     sim.add_argument('--dt', type=positive_float, default=0.001, help='step [s] (0.001)')
     sim.add_argument('--parameters', default=None,
                      help='bicycle parameter file (default: the benchmark bicycle)')
     sim.add_argument('--speed', type=finite_float, default=4.6, help='[m/s] (4.6)')
     sim.add_argument('--roll-rate', type=finite_float, default=0.5, help='[rad/s] (0.5)')
-    sim.add_argument('--roll', type=finite_float, default=0.0, help='[rad] (0)')
-    sim.add_argument('--steer', type=finite_float, default=0.0, help='[rad] (0)')
+    sim.add_argument('--roll', type=finite_float, default=0.0, help='[rad], + right (0)')
+    sim.add_argument('--steer', type=finite_float, default=0.0, help='[rad], + left (0)')
     sim.add_argument('--steer-rate', type=finite_float, default=0.0, help='[rad/s] (0)')
     sim.add_argument('--fall-angle', type=positive_float, default=math.pi / 4,
                      help='|roll| beyond this ends the run as a fall [rad] (pi/4)')
+    sim.add_argument('--output', metavar='RUN.mcap',
+                     help="record the node's topics to this MCAP file")
+    sim.add_argument('--torques', metavar='FILE.csv', help='torque commands: columns time [s], '
+                     'roll_torque, rear_wheel_torque, steer_torque [N m, REP-103 signs]')
+    sim.add_argument('--publish-rate', type=positive_float, default=100.0,
+                     help='with --output: rate [Hz] of the recorded state topics (100)')
+    sim.add_argument('--quiet', action='store_true', help='no progress bar')
     sim.set_defaults(func=_cmd_simulate)
     ana = sub.add_parser('analyze', help='summary, plots and CSV of a recorded run')
     ana.add_argument('path', help='RUN.mcap')

@@ -26,7 +26,9 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
         contact point, angular velocity of the rear frame).
     ``state`` (sensor_msgs/JointState)  the eight coordinates by name (x, y, yaw, roll, pitch,
         rear_wheel, steer, front_wheel) as position [m or rad] and their rates as velocity
-        [m/s or rad/s], with the ROS signs of ros_conventions.STATE_SIGNS; effort empty.
+        [m/s or rad/s], with the ROS signs of ros_conventions.STATE_SIGNS; effort [N m] the
+        torque applied during the last step on each coordinate (roll, rear_wheel, steer; 0 on
+        the others).
     ``markers`` (visualization_msgs/MarkerArray)  in ``odom``: namespaces ``wheels``
         (cylinders, id 0 rear, 1 front), ``spokes`` (a box across each wheel that turns with
         it), ``frame`` (id 0 rear frame: rear wheel centre to the steer axis point; 1 steer

@@ -60,7 +60,8 @@ __all__ = [
     'initial_conditions_to_moore', 'joint_efforts', 'joint_positions', 'joint_velocities',
     'position_to_ros', 'quaternion_from_rotation', 'rear_frame_angular_velocity',
     'rot_x', 'rot_y', 'rot_z', 'rotation_from_quaternion', 'rotation_to_ros',
-    'state_to_ros', 'torques_from_commands', 'wheel_marker_rotation', 'yaw_roll_pitch',
+    'state_efforts', 'state_to_ros', 'torques_from_commands', 'wheel_marker_rotation',
+    'yaw_roll_pitch',
 ]
 
 #: The change of frame between Moore's N (z down) and the ROS odom frame (z up).
@@ -244,6 +245,19 @@ def state_to_ros(q, u):
     """Return (positions, velocities) of :data:`STATE_NAMES` with ROS signs (8 each)."""
     return (np.asarray(q, dtype=float) * _STATE_SIGN_VECTOR,
             np.asarray(u, dtype=float) * _STATE_SIGN_VECTOR)
+
+
+def state_efforts(roll_torque, rear_wheel_torque, steer_torque):
+    """Applied torque [N m] on each :data:`STATE_NAMES` coordinate, ROS signs, from T4, T6, T7.
+
+    The roll torque acts on roll, the rear wheel torque on rear_wheel, the steer torque on
+    steer; the other coordinates have no actuator (0).  Signs as the coordinates' (so the
+    rear wheel and steer entries equal the joint_states efforts).
+    """
+    moore = dict.fromkeys(STATE_NAMES, 0.0)
+    moore['roll'], moore['rear_wheel'], moore['steer'] = (
+        float(roll_torque), float(rear_wheel_torque), float(steer_torque))
+    return np.array([STATE_SIGNS[name] * moore[name] for name in STATE_NAMES])
 
 
 def initial_conditions_to_moore(speed, roll, steer, roll_rate, steer_rate, yaw, x, y):

@@ -103,6 +103,8 @@ class BicycleMessages:
         positions, velocities = rc.state_to_ros(q, u)
         state.position = positions.tolist()
         state.velocity = velocities.tolist()
+        state.effort = rc.state_efforts(torques['roll_torque'], torques['rear_wheel_torque'],
+                                        torques['steer_torque']).tolist()
 
         position = rc.position_to_ros(points['rear_contact'])
         rotation = rc.base_rotation(bodies['rear_frame'][1], self.nominal_pitch)

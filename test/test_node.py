@@ -163,9 +163,9 @@ class Probe:
 
     def close(self):
         self.executor.shutdown(timeout_sec=1.0)
+        self.thread.join(timeout=2.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-        self.thread.join(timeout=2.0)
 
     # -- helpers -----------------------------------------------------------------------
 
@@ -406,7 +406,9 @@ def test_joint_names_units_and_signs(bike, core):
         rate = (b.position[i] - a.position[i]) / dt
         assert rate == pytest.approx(0.5 * (a.velocity[i] + b.velocity[i]), rel=0.02)
     assert list(msg.name) == STATE_NAMES
-    assert len(msg.position) == len(msg.velocity) == 8 and len(msg.effort) == 0
+    assert len(msg.position) == len(msg.velocity) == len(msg.effort) == 8
+    # no torque acts: every entry of the applied efforts is zero
+    assert list(msg.effort) == [0.0] * 8
 
 
 def test_pose_advances_at_the_initial_speed_as_the_core_predicts(bike, core, restore):

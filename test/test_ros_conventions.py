@@ -281,3 +281,12 @@ def test_the_mapping_table_documents_every_joint_and_command():
     for word in ('rear_wheel_joint', 'steer_joint', 'front_wheel_joint', 'roll_torque',
                  'rear_wheel_torque', 'steer_torque', 'yaw', 'roll', 'pitch', 'S R S'):
         assert word in doc
+
+
+def test_state_efforts_use_the_coordinates_signs():
+    efforts = rc.state_efforts(1.0, 2.0, 3.0)   # Moore T4, T6, T7
+    named = dict(zip(rc.STATE_NAMES, efforts))
+    assert named['roll'] == 1.0                  # roll keeps its sign
+    assert named['rear_wheel'] == -2.0 and named['steer'] == -3.0   # as joint_states
+    assert [named[n] for n in ('x', 'y', 'yaw', 'pitch', 'front_wheel')] == [0.0] * 5
+    np.testing.assert_array_equal(efforts[[5, 6]], rc.joint_efforts(2.0, 3.0)[:2])
