@@ -4,6 +4,8 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.bicycle_sim-installed
 DURATION ?= 10
+SPEED ?= 4.6
+CONTROLLER ?= 0
 
 .PHONY: setup run test bench generate clean
 
@@ -19,10 +21,14 @@ setup: $(STAMP)
 generate: setup
 	$(VENV)/bin/bicycle_sim generate
 
-# The main job on the built-in default: the seed's scenario (benchmark bicycle, 4.6 m/s,
-# roll rate 0.5 rad/s), headless, for $(DURATION) s.
+# The main job on the built-in default: the ROS 2 node with the seed's scenario (benchmark
+# bicycle, 4.6 m/s, roll rate 0.5 rad/s) in real time for $(DURATION) s (0: until Ctrl-C),
+# recorded under runs/, then the analysis summary.  CONTROLLER=1 adds the balance controller
+# in its own process; SPEED sets the initial and target speed (e.g. SPEED=2.0, which the
+# bicycle alone cannot ride).
 run: setup
-	$(VENV)/bin/bicycle_sim simulate --duration $(DURATION)
+	$(VENV)/bin/bicycle_sim demo --duration $(DURATION) --speed $(SPEED) \
+		$(if $(filter 1,$(CONTROLLER)),--controller)
 
 # The whole suite; pytest's exit code 5 (no test selected) is not a failure.
 test: setup
@@ -30,6 +36,7 @@ test: setup
 
 bench: setup
 	$(PY) benchmarks/bench_core.py
+	$(PY) benchmarks/bench_node.py
 
 clean:
 	rm -rf build install log .pytest_cache

@@ -1,4 +1,4 @@
-"""The ``bicycle_sim`` command: generate, simulate, analyze, replay, play, eig.
+"""The ``bicycle_sim`` command: generate, simulate, analyze, replay, play, eig, demo.
 
 The verbs only parse arguments and delegate to plain functions that tests call directly.
 """
@@ -192,9 +192,11 @@ def _cmd_replay(args):
     return 0
 
 
-def _cmd_play(args):
-    from bicycle_sim import play
-    return play.main(args.play_args)
+#: Verbs with their own argument parsers (they start ROS): verb -> (module, help).
+_DELEGATED = {
+    'play': ('bicycle_sim.play', 'republish a recording on its topics (needs rclpy)'),
+    'demo': ('bicycle_sim.demo', 'the node (and controller) with a recording: make run'),
+}
 
 
 def build_parser():
@@ -234,10 +236,8 @@ def build_parser():
     rep.add_argument('path', help='RUN.mcap')
     rep.add_argument('--json', action='store_true', help='print the result as JSON')
     rep.set_defaults(func=_cmd_replay)
-    ply = sub.add_parser('play', help='republish a recording on its topics (needs rclpy)',
-                         add_help=False)
-    ply.add_argument('play_args', nargs=argparse.REMAINDER)
-    ply.set_defaults(func=_cmd_play)
+    for verb, (_, text) in _DELEGATED.items():
+        sub.add_parser(verb, help=text + f' (see bicycle_sim {verb} --help)', add_help=False)
     from bicycle_sim import stability
     stability.add_eig_parser(sub)
     return parser
@@ -247,6 +247,10 @@ def main(argv=None):
     """Entry point of the ``bicycle_sim`` console script."""
     from bicycle_sim.parameters import ParameterError
     from bicycle_sim.recording import RecordingError
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] in _DELEGATED:
+        import importlib
+        return importlib.import_module(_DELEGATED[argv[0]][0]).main(argv[1:])
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
