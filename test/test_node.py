@@ -323,6 +323,19 @@ def episode_samples(probe, t_start, topic='state', t_clock0=0.0):
     return out
 
 
+def wait_for_steps(probe, t_start, t_clock0, steps, topics=('state', 'joint_states'),
+                   timeout=15.0):
+    """Wait until every topic has a sample at least ``steps`` into the episode.
+
+    Waits on the simulation clock, not the wall clock, so a loaded machine only makes the
+    test slower.
+    """
+    for topic in topics:
+        probe.wait_for(lambda topic=topic: any(
+            k >= steps for k, _ in episode_samples(probe, t_start, topic, t_clock0)),
+            timeout, f'{topic} {steps} steps into the episode')
+
+
 # ------------------------------------------------------------------------------------------
 # tests that need no running node
 
@@ -455,7 +468,7 @@ def test_steer_torque_pulse_response_matches_the_core(bike, core, restore):
     time.sleep(0.3)       # delivered (reliable, localhost) before the bicycle runs
     t_start = time.monotonic()
     bike.pause(False)
-    time.sleep(1.3)
+    wait_for_steps(bike, t_start, t_clock0, 1200)
     states = [(k, m) for k, m in episode_samples(bike, t_start, 'state', t_clock0) if k > 0]
     efforts = [(k, m.effort[1]) for k, m in episode_samples(bike, t_start, 'joint_states',
                                                             t_clock0) if k > 0]
@@ -485,7 +498,13 @@ def test_command_timeout_and_rear_wheel_drive(bike, core, restore):
     bike.pause(False)
     time.sleep(0.2)
     bike.publish('rear_wheel_torque', 5.0)
-    time.sleep(0.8)
+    # until the command has come and gone: 0.2 s of timeout after it arrived
+    bike.wait_for(lambda: any(m.effort[0] != 0.0 for _, m in
+                              episode_samples(bike, t_start, 'joint_states', t_clock0)),
+                  10.0, 'the command to act')
+    on_at = min(k for k, m in episode_samples(bike, t_start, 'joint_states', t_clock0)
+                if m.effort[0] != 0.0)
+    wait_for_steps(bike, t_start, t_clock0, on_at + 400, topics=('joint_states',))
     samples = episode_samples(bike, t_start, 'joint_states', t_clock0)
     on = [k for k, m in samples if m.effort[0] != 0.0]
     assert on, 'the command never acted'
@@ -554,9 +573,9 @@ def test_reset_and_pause_services(bike, restore):
     assert all(list(s.position) == list(m.position) for _, s in samples)
     # Resumed: it moves on from there.
     bike.pause(False)
-    time.sleep(0.3)
-    later = bike.latest('state')
-    assert stamp(later) > stamp(m) + 0.2
+    later = bike.wait_for(
+        lambda: (lambda s: s if stamp(s) > stamp(m) + 0.2 else None)(bike.latest('state')),
+        5.0, 'the clock to move on after resuming')
     assert dict(zip(later.name, later.position))['x'] > 3.0
 
 
