@@ -31,10 +31,8 @@ import sys
 import time
 
 from rcl_interfaces.msg import SetParametersResult
-import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.exceptions import ParameterException
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.task import Future
@@ -44,7 +42,8 @@ from std_msgs.msg import Float64
 from bicycle_sim import ParameterError, Simulator
 from bicycle_sim import control
 from bicycle_sim import ros_conventions as rc
-from bicycle_sim.node import ParameterSpec, StartupError, parameter_descriptor, resolve_bicycle
+from bicycle_sim.node import StartupError, parameter_descriptor, run
+from bicycle_sim.settings import ParameterSpec, resolve_bicycle
 
 NODE_NAME = 'balance_controller'
 _THROTTLE = 2.0   # s between repeated warnings
@@ -271,23 +270,8 @@ class BalanceControllerNode(Node):
 
 
 def main(args=None):
-    """Run the node until SIGINT, SIGTERM or ``duration``; return the exit status."""
-    rclpy.init(args=args)
-    node = None
-    status = 0
-    try:
-        node = BalanceControllerNode()
-        rclpy.spin_until_future_complete(node, node.finished)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except StartupError as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
-        status = 1
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
-    return status
+    """The ``balance_controller`` executable (see :func:`bicycle_sim.node.run`)."""
+    return run(BalanceControllerNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

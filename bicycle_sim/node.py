@@ -90,8 +90,8 @@ from bicycle_sim.ros_messages import (BicycleMessages, COMMAND_TYPE, Snapshot, S
                                       stamp)
 from bicycle_sim.runs import run_metadata
 from bicycle_sim.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
-from bicycle_sim.settings import (INITIAL as _INITIAL, ON_FALL_CHOICES, PARAMETERS,  # noqa: F401
-                                  SPECS as _SPECS, ParameterSpec, publish_ratio, resolve_bicycle)
+from bicycle_sim.settings import (INITIAL as _INITIAL, ON_FALL_CHOICES, PARAMETERS,
+                                  SPECS as _SPECS, publish_ratio, resolve_bicycle)
 
 NODE_NAME = 'bicycle_sim'
 #: Busy-wait this long [s] before each deadline after sleeping (trades CPU for lateness).
@@ -549,35 +549,40 @@ def _rosbag2_qos(profile):
                        history=profile.history.name.lower())
 
 
-def main(args=None):
-    """Run the node until SIGINT, SIGTERM or ``duration``; return the exit status.
+def run(make_node, name, args=None):
+    """Run a node until SIGINT, SIGTERM or its ``finished`` future; return the exit status.
 
     Jazzy pattern: rclpy.init(); spin; KeyboardInterrupt and ExternalShutdownException end the
     spin quietly; finally destroy the node and try_shutdown.  rclpy's own signal handlers
     (SignalHandlerOptions.ALL, the default of rclpy.init) cover SIGTERM as well as SIGINT: they
     shut the context down, so the spin ends with ExternalShutdownException on the same path.
-    Exit status 1 when the node cannot start (the message says why) or the stepping thread
-    failed.
+    Exit status 1 when the node cannot start (a StartupError: the message says why) or it
+    reports a ``failure``.
     """
-    sys.setswitchinterval(SWITCH_INTERVAL)
     rclpy.init(args=args)
     node = None
     status = 0
     try:
-        node = BicycleSimNode()
+        node = make_node()
         rclpy.spin_until_future_complete(node, node.finished)
-        if node.failure is not None:
+        if getattr(node, 'failure', None) is not None:
             status = 1
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except StartupError as exc:
-        rclpy.logging.get_logger(NODE_NAME).fatal(str(exc))
+        rclpy.logging.get_logger(name).fatal(str(exc))
         status = 1
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
     return status
+
+
+def main(args=None):
+    """The ``bicycle_sim_node`` executable (see :func:`run`)."""
+    sys.setswitchinterval(SWITCH_INTERVAL)
+    return run(BicycleSimNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':

@@ -314,6 +314,22 @@ def predict(core, steps, every=1, steer_torque_cmd=0.0, pulse_steps=0, **initial
     return out
 
 
+def arrival_rate(samples):
+    """Publication rate [Hz] seen by the probe, robust to its own delivery bursts.
+
+    The probe's executor can fall behind and then take several queued messages at once, which
+    compresses their arrival times.  Messages that arrive with the least delay after their
+    stamp (within 5 ms of the minimum: arrival - stamp is constant for messages delivered at
+    once, the clocks running at the same rate) carry their publication time, so the rate is
+    taken between the first and the last of those.
+    """
+    delay = np.array([t - stamp(m) for t, m in samples])
+    on_time = np.nonzero(delay <= delay.min() + 0.005)[0]
+    first, last = on_time[0], on_time[-1]
+    assert last - first >= len(samples) // 2, 'too few messages arrived on time'
+    return (last - first) / (samples[last][0] - samples[first][0])
+
+
 def episode_samples(probe, t_start, topic='state', t_clock0=0.0):
     """(step since the episode start, msg) of samples received since t_start."""
     out = []
@@ -386,9 +402,7 @@ def test_publication_rates_within_5_percent(bike):
     time.sleep(3.0)
     for topic in ('joint_states', 'state', 'pose', 'odom', 'markers', '/clock'):
         samples = bike.since(topic, t0 + 0.5)
-        arrival = [t for t, _ in samples]
-        rate = (len(arrival) - 1) / (arrival[-1] - arrival[0])
-        assert rate == pytest.approx(PUBLISH, rel=0.05), topic
+        assert arrival_rate(samples) == pytest.approx(PUBLISH, rel=0.05), topic
         stamps = [stamp(m) for _, m in samples]
         # Simulation time advances exactly one publication period per message.
         assert np.allclose(np.diff(stamps), 1.0 / PUBLISH, atol=1e-9), topic
@@ -612,8 +626,7 @@ def test_parameters_are_described_and_bad_updates_refused(bike):
     bike.set_ok(publish_rate_hz=50.0)
     try:
         time.sleep(2.0)
-        arrival = [t for t, _ in bike.since('state', t0 + 0.5)]
-        assert (len(arrival) - 1) / (arrival[-1] - arrival[0]) == pytest.approx(50, rel=0.05)
+        assert arrival_rate(bike.since('state', t0 + 0.5)) == pytest.approx(50, rel=0.05)
     finally:
         bike.set_ok(publish_rate_hz=100.0)
 
