@@ -43,10 +43,11 @@ def qos_from_yaml(text):
         durability=policy(DurabilityPolicy, p.get('durability'), DurabilityPolicy.VOLATILE))
 
 
-def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None):
+def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, delay=1.0):
     """Publish the recording at path from ``node``; return the number of messages published.
 
-    topics: only these (absolute names); stop: a threading.Event that ends playback.
+    topics: only these (absolute names); stop: a threading.Event that ends playback; delay:
+    seconds to wait after creating the publishers (for discovery) before the first message.
     """
     from builtin_interfaces.msg import Time
     from rosgraph_msgs.msg import Clock
@@ -66,6 +67,8 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None):
                   for topic in {m.topic for m in messages}}
     clock_pub = node.create_publisher(Clock, '/clock', 10) if clock else None
     stop = stop or threading.Event()
+    if stop.wait(delay):
+        return 0
     published = 0
     while not stop.is_set():
         start_wall = time.monotonic()
@@ -112,6 +115,9 @@ def main(argv=None):
     parser.add_argument('--clock', action='store_true', help='publish /clock')
     parser.add_argument('--loop', action='store_true', help='start over at the end')
     parser.add_argument('--topics', nargs='+', help='only these topics (absolute names)')
+    parser.add_argument('--delay', type=float, default=1.0,
+                        help='seconds between creating the publishers and the first message, '
+                        'for discovery (1.0)')
     args = parser.parse_args(argv)
     try:   # validate the file before starting ROS
         recording.read_mcap(args.path, decode=False)
@@ -129,7 +135,7 @@ def main(argv=None):
     def run():
         try:
             result['n'] = play(node, args.path, args.rate, args.clock, args.loop, args.topics,
-                               stop)
+                               stop, max(0.0, args.delay))
         except recording.RecordingError as exc:
             result['error'] = str(exc)
         finally:
