@@ -16,8 +16,11 @@ Two runs of the installed executable, each observed over DDS by a small probe no
 2. as fast as possible (``real_time_factor`` 0, with ``/clock``) for ``--afap-duration``
    seconds: the real-time factor reached (simulation seconds per wall second, publishing
    included), from ``/clock`` and the node's diagnostics.
+3. real time again with ``record`` on, for ``--record-duration`` seconds: the recording's
+   cost, as the change in CPU share and step lateness against run 1.
 
-Usage: ``python benchmarks/bench_node.py [--duration 60] [--afap-duration 10] [--json out]``.
+Usage: ``python benchmarks/bench_node.py [--duration 60] [--afap-duration 10]
+[--record-duration 30] [--json out]``.
 """
 
 import argparse
@@ -160,6 +163,8 @@ def main(argv=None):
     parser.add_argument('--rate', type=int, default=1000, help='rate_hz (default 1000)')
     parser.add_argument('--publish-rate', type=float, default=100.0,
                         help='publish_rate_hz (default 100)')
+    parser.add_argument('--record-duration', type=float, default=30.0,
+                        help='real time with recording [s] (default 30; 0 skips)')
     parser.add_argument('--json', type=Path, help='also write the results to this file')
     args = parser.parse_args(argv)
     if args.duration <= 2 * WINDOW:
@@ -181,6 +186,13 @@ def main(argv=None):
                 results['as_fast_as_possible'] = run_node(
                     probe, args.afap_duration, {**base, 'real_time_factor': 0.0},
                     Path(tmp) / 'afap.log')
+            if args.record_duration > 0:
+                print(f'real time, recording: {args.record_duration:g} s ...', flush=True)
+                results['recording'] = run_node(
+                    probe, args.record_duration,
+                    {**base, 'real_time_factor': 1.0, 'record': str(Path(tmp) / 'run.mcap')},
+                    Path(tmp) / 'rec.log')
+                results['recording']['file_bytes'] = (Path(tmp) / 'run.mcap').stat().st_size
     finally:
         probe.close()
 
@@ -205,6 +217,18 @@ def main(argv=None):
         print(f'{"  real-time factor (/clock)":<40}{rtf:>14.2f}')
         print(f'{"  node CPU [% of one core]":<40}'
               f'{af.get("cpu_percent_of_one_core", float("nan")):>14.1f}')
+    if 'recording' in results:
+        rec = results['recording']
+        s2 = rec.get('shutdown_summary') or {}
+        print(f'{"real time with recording":<40}')
+        print(f'{"  node CPU [% of one core]":<40}'
+              f'{rec.get("cpu_percent_of_one_core", float("nan")):>14.1f}   (without: '
+              f'{rt.get("cpu_percent_of_one_core", float("nan")):.1f})')
+        for key in ('lateness_p50_us', 'lateness_p99_us', 'missed_deadlines', 'dropped_steps'):
+            print(f'  {key:<38}{s2.get(key, "?"):>14}   (without: {s.get(key, "?")})')
+        print(f'{"  drift of sim time vs wall [ms]":<40}{rec["drift_ms"]:>14.3f}')
+        print(f'{"  file size [MB/min]":<40}'
+              f'{rec["file_bytes"] / 1e6 / rec["wall_s"] * 60:>14.2f}')
     if args.json:
         args.json.write_text(json.dumps(results, indent=2))
     return 0

@@ -394,21 +394,26 @@ class BicycleSimNode(Node):
         """Publish (and record) the current state on every topic (the stepping thread)."""
         snap = self._snapshot()
         for topic, msg in self._messages.update(snap).items():
-            self._state_publishers[topic].publish(msg)
-            self._record(topic, msg, snap.clock_ns)
+            self._send(self._state_publishers[topic], topic, msg, snap.clock_ns)
         if self._pub_clock is not None:
-            self._pub_clock.publish(self._messages.clock)
-            self._record('/clock', self._messages.clock, snap.clock_ns)
+            self._send(self._pub_clock, '/clock', self._messages.clock, snap.clock_ns)
+
+    def _send(self, publisher, topic, msg, clock_ns):
+        """Publish msg; when recording, serialise it once and publish and record the bytes."""
+        if self._recorder is None:
+            publisher.publish(msg)
+            return
+        data = serialize_message(msg)
+        publisher.publish(data)
+        self._recorder.write(self._record_names[topic], data, clock_ns)
 
     def _record(self, topic, msg, clock_ns):
-        """Add a message to the recording (if any) with the simulation clock as its time."""
+        """Add a received message to the recording (if any) at the simulation clock."""
         if self._recorder is not None:
             self._recorder.write(self._record_names[topic], serialize_message(msg), clock_ns)
 
     def _publish_fallen(self):
-        msg = Bool(data=self._fallen)
-        self._pub_fallen.publish(msg)
-        self._record('fallen', msg, self._clock_ns)
+        self._send(self._pub_fallen, 'fallen', Bool(data=self._fallen), self._clock_ns)
 
     def statistics(self):
         """Loop statistics (the diagnostics values) as a dict."""
@@ -456,8 +461,7 @@ class BicycleSimNode(Node):
         status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
         msg = DiagnosticArray(status=[status])
         msg.header.stamp = stamp(clock_ns)
-        self._pub_diagnostics.publish(msg)
-        self._record('diagnostics', msg, clock_ns)
+        self._send(self._pub_diagnostics, 'diagnostics', msg, clock_ns)
 
     # --------------------------------------------------------------------------------------
     # callbacks (executor thread)
