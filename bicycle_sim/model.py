@@ -38,9 +38,6 @@ COORDINATES = ('q1', 'q2', 'q3', 'q4', 'q5', 'q6', 'q7', 'q8')
 SPEEDS = ('u1', 'u2', 'u3', 'u4', 'u5', 'u6', 'u7', 'u8')
 INPUTS = ('T4', 'T6', 'T7')
 
-#: Indices (0-based) of the independent and dependent speeds.
-INDEPENDENT_SPEEDS = (3, 5, 6)   # u4 roll rate, u6 rear wheel rate, u7 steer rate
-DEPENDENT_SPEEDS = (0, 1, 2, 4, 7)   # u1, u2, u3, u5, u8
 
 #: Points whose positions the generated code evaluates (name: meaning).
 POINTS = {

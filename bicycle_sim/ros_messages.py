@@ -24,7 +24,6 @@ STATE_TOPICS = {
     'markers': 'visualization_msgs/msg/MarkerArray',
 }
 FALLEN_TOPIC = ('fallen', 'std_msgs/msg/Bool')
-CLOCK_TOPIC = ('/clock', 'rosgraph_msgs/msg/Clock')
 #: Subscribed torque command topics (relative names), std_msgs/msg/Float64.
 COMMAND_TYPE = 'std_msgs/msg/Float64'
 COMMAND_MESSAGE = Float64

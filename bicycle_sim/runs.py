@@ -19,7 +19,6 @@ mapping of :mod:`bicycle_sim.ros_conventions` undone) and as a pandas DataFrame.
 """
 
 import json
-import math
 import pathlib
 from typing import Dict, List, NamedTuple, Optional
 
@@ -29,8 +28,6 @@ from bicycle_sim import recording, ros_conventions as rc
 
 FORMAT_VERSION = '1'
 COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
-#: Topics a run must have for analysis and replay (relative names; any namespace).
-REQUIRED_TOPICS = ('state',)
 
 
 class RunError(ValueError):
@@ -194,8 +191,3 @@ def torque_free(run):
     applied = len(run.efforts) == 0 or not np.any(run.efforts)
     commanded = all(not np.any(s.values) for s in run.commands.values())
     return applied and commanded
-
-
-def finite_or_none(x):
-    """x as a float, or None where it is not finite (for JSON)."""
-    return float(x) if x is not None and math.isfinite(x) else None
