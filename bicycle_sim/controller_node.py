@@ -32,7 +32,6 @@ import time
 
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
-from rclpy.exceptions import ParameterException
 from rclpy.node import Node
 from rclpy.qos import QoSProfile
 from rclpy.task import Future
@@ -42,7 +41,7 @@ from std_msgs.msg import Float64
 from bicycle_sim import ParameterError, Simulator
 from bicycle_sim import control
 from bicycle_sim import ros_conventions as rc
-from bicycle_sim.node import StartupError, parameter_descriptor, run
+from bicycle_sim.node import StartupError, declare_parameters, run
 from bicycle_sim.settings import ParameterSpec, resolve_bicycle
 
 NODE_NAME = 'balance_controller'
@@ -108,12 +107,7 @@ class BalanceControllerNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        for spec in PARAMETERS:
-            try:
-                self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
-            except ParameterException as exc:
-                raise StartupError(f'parameter {spec.name}: {exc}') from None
-        p = {spec.name: self.get_parameter(spec.name).value for spec in PARAMETERS}
+        p = declare_parameters(self, PARAMETERS)
         try:
             path = resolve_bicycle(p['bicycle'])
             weights = control.BrysonWeights(

@@ -124,17 +124,22 @@ class StartupError(Exception):
     """The node cannot start (bad parameters or bicycle file); the message says why."""
 
 
+def declare_parameters(node, specs):
+    """Declare every :class:`ParameterSpec` on node; return their values, name -> value."""
+    for spec in specs:
+        try:
+            node.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
+        except ParameterException as exc:
+            raise StartupError(f'parameter {spec.name}: {exc}') from None
+    return {spec.name: node.get_parameter(spec.name).value for spec in specs}
+
+
 class BicycleSimNode(Node):
     """The bicycle_sim node (see the module docstring for its interface)."""
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        for spec in PARAMETERS:
-            try:
-                self.declare_parameter(spec.name, spec.default, parameter_descriptor(spec))
-            except ParameterException as exc:
-                raise StartupError(f'parameter {spec.name}: {exc}') from None
-        p = {spec.name: self.get_parameter(spec.name).value for spec in PARAMETERS}
+        p = declare_parameters(self, PARAMETERS)
         self._rate_hz = int(p['rate_hz'])
         try:
             self._ratio = publish_ratio(self._rate_hz, p['publish_rate_hz'])
