@@ -36,13 +36,18 @@ _ERRORS = {
 }
 
 
+def error_message(code):
+    """What a backend error code means, in words."""
+    return _ERRORS.get(code, f'error code {code}')
+
+
 class IntegrationError(RuntimeError):
     """The model cannot be evaluated at a state (the state is left at the last good one)."""
 
     def __init__(self, code, time=None):
         self.code = code
         where = '' if time is None else f' at t = {time:.6f} s'
-        super().__init__(f'integration failed{where}: {_ERRORS.get(code, code)}')
+        super().__init__(f'integration failed{where}: {error_message(code)}')
 
 
 class CompiledBackend:

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 from bicycle_sim import IntegrationError, Simulator, ros_conventions as rc, settings as st
-from bicycle_sim.commands import NAMES, TorqueCommands
+from bicycle_sim.commands import NAMES, StepClock, step_with_commands, TorqueCommands
 from bicycle_sim.recording import McapRecorder, qos_profile
 from bicycle_sim.runs import run_metadata
 
@@ -93,13 +93,18 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     for name in NAMES:
         recorder.add_topic('/' + name, COMMAND_TYPE, qos)
 
-    def clock(steps):
-        return steps * 1_000_000_000 // rate_hz
+    clock = StepClock(rate_hz)
 
     def record_state():
-        snap = Snapshot(sim, clock(sim.steps))
+        snap = Snapshot(sim, clock.at(sim.steps))
         for topic, msg in messages.update(snap).items():
             recorder.write('/' + topic, serialize_message(msg), snap.clock_ns)
+
+    def record_command(name, value, clock_ns):
+        recorder.write('/' + name, serialize_message(COMMAND_MESSAGE(data=value)), clock_ns)
+
+    def fallen():
+        return abs(sim.q[3]) > fall_angle
 
     total = int(round(duration * rate_hz))
     fall_angle = settings['fall_angle']
@@ -110,28 +115,17 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
         recorder.write('/fallen', serialize_message(FALLEN_MESSAGE(data=False)), 0)
         record_state()
         while sim.steps < total:
-            now = clock(sim.steps)
-            while next_event < len(events) and events[next_event][0] <= now:
-                _, name, value = events[next_event]
-                commands.receive(name, value, now)
-                recorder.write('/' + name, serialize_message(COMMAND_MESSAGE(data=value)), now)
-                next_event += 1
-            values, change = commands.active(now)
-            # Step to the next publication, command or timeout, whichever comes first.
-            stop = min(total, (sim.steps // ratio + 1) * ratio)
-            for t_ns in ([change] if change is not None else []) + \
-                    ([events[next_event][0]] if next_event < len(events) else []):
-                stop = min(stop, max(sim.steps + 1, -(-t_ns * rate_hz // 1_000_000_000)))
-            t4, t6, t7 = rc.torques_from_commands(*values)
+            # Step to the next publication (commands may split it), or to a fall.
+            publication = min(total, (sim.steps // ratio + 1) * ratio)
             try:
-                sim.step(stop - sim.steps, roll_torque=t4, rear_wheel_torque=t6,
-                         steer_torque=t7)
+                next_event = step_with_commands(sim, clock, commands, events, next_event,
+                                                publication, record_command, fallen)
             except IntegrationError:
                 fell_at = sim.time
                 break
             if sim.steps % ratio == 0:
                 record_state()
-            if abs(sim.q[3]) > fall_angle:
+            if fallen():
                 fell_at = sim.time
                 break
             if progress:
@@ -139,7 +133,7 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
         if fell_at is not None:
             record_state()
             recorder.write('/fallen', serialize_message(FALLEN_MESSAGE(data=True)),
-                           clock(sim.steps))
+                           clock.at(sim.steps))
     finally:
         recorder.close()
         if progress:

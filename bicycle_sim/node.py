@@ -84,7 +84,7 @@ from visualization_msgs.msg import MarkerArray
 
 from bicycle_sim import IntegrationError, ParameterError, Simulator
 from bicycle_sim import ros_conventions as rc
-from bicycle_sim.commands import NAMES as COMMAND_NAMES, TorqueCommands
+from bicycle_sim.commands import NAMES as COMMAND_NAMES, StepClock, TorqueCommands
 from bicycle_sim.recording import McapRecorder, qos_profile, RecordingError
 from bicycle_sim.ros_messages import (BicycleMessages, COMMAND_TYPE, Snapshot, STATE_TOPICS,
                                       stamp)
@@ -167,7 +167,7 @@ class BicycleSimNode(Node):
         self._fallen = False
         self._diverged = False
         self._falls = 0
-        self._clock_offset_ns = 0     # simulation clock at the last reset [ns]
+        self._step_clock = StepClock(self._rate_hz)   # its offset: the clock at the reset
         self._clock_ns = 0            # simulation clock now [ns], never decreases
         try:
             self._reset_simulator()
@@ -287,13 +287,10 @@ class BicycleSimNode(Node):
     def _reset_simulator(self):
         """Reset to the initial conditions; ValueError leaves everything unchanged."""
         self._sim.reset(**self._initial_conditions())
-        self._clock_offset_ns = self._clock_ns
+        self._step_clock = StepClock(self._rate_hz, self._clock_ns)
         self._commands.clear()
         self._fallen = False
         self._diverged = False
-
-    def _sim_clock_ns(self, steps):
-        return self._clock_offset_ns + steps * 1_000_000_000 // self._rate_hz
 
     def _running(self):
         return not (self._paused or self._fallen or self._diverged)
@@ -303,9 +300,7 @@ class BicycleSimNode(Node):
         values, change = self._commands.active(self._clock_ns)
         if change is None:
             return values, None
-        # First step count n with clock(n) >= change (integer maths, exact).
-        n = -(-(change - self._clock_offset_ns) * self._rate_hz // 1_000_000_000)
-        return values, max(1, n - self._sim.steps)
+        return values, max(1, self._step_clock.steps_at(change) - self._sim.steps)
 
     def _advance(self, n):
         """Run ``n`` steps if the bicycle is running (under the lock)."""
@@ -317,12 +312,12 @@ class BicycleSimNode(Node):
                 try:
                     self._sim.step(m, roll_torque=t4, rear_wheel_torque=t6, steer_torque=t7)
                 except IntegrationError as exc:
-                    self._clock_ns = self._sim_clock_ns(self._sim.steps)
+                    self._clock_ns = self._step_clock.at(self._sim.steps)
                     self._diverged = True
                     self.get_logger().error(f'{exc}; the bicycle is stopped until reset')
                     return
                 n -= m
-                self._clock_ns = self._sim_clock_ns(self._sim.steps)
+                self._clock_ns = self._step_clock.at(self._sim.steps)
                 roll = self._sim.q[3]
                 if abs(roll) > self._settings['fall_angle']:
                     self._on_fall(roll)

@@ -49,8 +49,9 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
     topics: only these (absolute names); stop: a threading.Event that ends playback; delay:
     seconds to wait after creating the publishers (for discovery) before the first message.
     """
-    from builtin_interfaces.msg import Time
     from rosgraph_msgs.msg import Clock
+
+    from bicycle_sim.ros_messages import stamp
 
     contents = recording.read_mcap(path, decode=False)
     wanted = set(topics) if topics else set(contents.topics)
@@ -78,14 +79,12 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
             due = start_wall + (log_time - t0) * 1e-9 / rate
             while clock_pub is not None and next_clock < log_time and not stop.is_set():
                 _sleep_until(start_wall + (next_clock - t0) * 1e-9 / rate, stop)
-                clock_pub.publish(Clock(clock=Time(sec=next_clock // 1_000_000_000,
-                                                   nanosec=next_clock % 1_000_000_000)))
+                clock_pub.publish(Clock(clock=stamp(next_clock)))
                 next_clock += CLOCK_PERIOD_NS
             if _sleep_until(due, stop):
                 return published
             if clock_pub is not None:
-                clock_pub.publish(Clock(clock=Time(sec=log_time // 1_000_000_000,
-                                                   nanosec=log_time % 1_000_000_000)))
+                clock_pub.publish(Clock(clock=stamp(log_time)))
                 next_clock = log_time + CLOCK_PERIOD_NS
             publishers[topic].publish(data)
             published += 1

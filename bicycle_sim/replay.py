@@ -12,8 +12,8 @@ deviation after it is reported as it is.
 
 import numpy as np
 
-from bicycle_sim import Simulator, ros_conventions as rc, runs
-from bicycle_sim.commands import NAMES, TorqueCommands
+from bicycle_sim import Simulator, runs
+from bicycle_sim.commands import NAMES, StepClock, step_with_commands, TorqueCommands
 
 
 def replay(run):
@@ -31,39 +31,18 @@ def replay(run):
     rate_hz = int(run.settings['rate_hz'])
     sim = Simulator(run.bicycle, dt=1.0 / rate_hz)
     sim.set_state(run.initial_q, run.initial_u)
-    offset = run.initial_clock_ns
     commands = TorqueCommands({n: run.settings[f'max_{n}'] for n in NAMES},
                               int(round(float(run.settings['command_timeout']) * 1e9)))
     events = sorted(((int(round(t * 1e9)), name, v)
                      for name, series in run.commands.items()
                      for t, v in zip(series.time, series.values)), key=lambda e: e[0])
+    clock = StepClock(rate_hz, run.initial_clock_ns)
     next_event = 0
-
-    def clock(steps):
-        return offset + steps * 1_000_000_000 // rate_hz
-
-    def steps_until(t_ns):
-        """Smallest step count whose clock is >= t_ns."""
-        return -(-(t_ns - offset) * rate_hz // 1_000_000_000)
-
     deviation = 0.0
     compared = 0
     for t, q_rec, u_rec in zip(run.time, run.q, run.u):
-        target = steps_until(int(round(t * 1e9)))
-        while sim.steps < target:
-            now = clock(sim.steps)
-            while next_event < len(events) and events[next_event][0] <= now:
-                _, name, value = events[next_event]
-                commands.receive(name, value, events[next_event][0])
-                next_event += 1
-            values, change = commands.active(now)
-            stop = target
-            if change is not None:
-                stop = min(stop, max(sim.steps + 1, steps_until(change)))
-            if next_event < len(events):
-                stop = min(stop, max(sim.steps + 1, steps_until(events[next_event][0])))
-            t4, t6, t7 = rc.torques_from_commands(*values)
-            sim.step(stop - sim.steps, roll_torque=t4, rear_wheel_torque=t6, steer_torque=t7)
+        target = clock.steps_at(int(round(t * 1e9)))
+        next_event = step_with_commands(sim, clock, commands, events, next_event, target)
         if sim.steps != target:
             continue
         deviation = max(deviation, float(np.max(np.abs(sim.q - q_rec))),

@@ -162,7 +162,7 @@ class Simulator:
         err, q, u = self._consistent(yv, q5)
         if err:
             raise ValueError(f'no consistent configuration for roll={roll!r}, '
-                             f'steer={steer!r}: {_backend._ERRORS[err]}')
+                             f'steer={steer!r}: {_backend.error_message(err)}')
         if speed is not None:
             # The contact speed -rr (u5 + u6) is linear in u6 (u5 depends linearly on u4, u6,
             # u7): evaluate it at u6 = 0 and u6 = 1 and solve.
@@ -209,7 +209,7 @@ class Simulator:
         q5 = np.array([q[_PITCH]])
         err, qc, uc = self._consistent(yv, q5)
         if err:
-            raise ValueError(f'inconsistent state: {_backend._ERRORS[err]}')
+            raise ValueError(f'inconsistent state: {_backend.error_message(err)}')
         self._y[:] = yv
         self._q5[:] = q5
         self._q[:], self._u[:] = qc, uc
