@@ -18,6 +18,7 @@ The cache directory is ``$BICYCLE_SIM_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME
 else ``~/.cache/bicycle_sim``.  Nothing here imports sympy unless the cache must be built.
 """
 
+import functools
 import hashlib
 import importlib.metadata
 import os
@@ -57,7 +58,9 @@ def find_compiler():
     return None
 
 
+@functools.lru_cache(maxsize=None)
 def _compiler_identity(compiler):
+    """First line of ``compiler --version`` (once per process and compiler)."""
     if compiler is None:
         return 'no-compiler'
     try:
