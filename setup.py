@@ -10,7 +10,7 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'benchmarks']),
-    package_data={package_name: ['runtime.c']},
+    package_data={package_name + '.dynamics': ['runtime.c']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
@@ -27,8 +27,8 @@ setup(
     entry_points={
         'console_scripts': [
             'bicycle_sim = bicycle_sim.cli:main',
-            'bicycle_sim_node = bicycle_sim.node:main',
-            'balance_controller = bicycle_sim.controller_node:main',
+            'bicycle_sim_node = bicycle_sim.ros.node:main',
+            'balance_controller = bicycle_sim.ros.controller_node:main',
         ],
     },
 )

@@ -1,7 +1,21 @@
-"""Carvallo-Whipple bicycle simulation (ROS-free core; the ROS 2 node is bicycle_sim.node)."""
+"""Carvallo-Whipple bicycle simulation: a ROS-free core under a thin ROS 2 layer.
 
-from bicycle_sim.backend import IntegrationError
-from bicycle_sim.parameters import ParameterError, load_parameters
-from bicycle_sim.simulator import Simulator
+The public API: :class:`Simulator`, :func:`load_parameters`, :func:`load_run` and the
+exceptions (:mod:`bicycle_sim.errors`).  The layers, lowest first (a module imports only from
+its own layer or lower ones; see the README's "Layout"): ``dynamics``, ``control``,
+``interface``, ``loop``, ``recording``, ``ros`` (the only one that imports rclpy), ``cli``.
+"""
 
-__all__ = ['IntegrationError', 'ParameterError', 'Simulator', 'load_parameters']
+from bicycle_sim.dynamics.parameters import load_parameters
+from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.errors import (BicycleSimError, BuildError, IntegrationError, ParameterError,
+                                RecordingError, RunError)
+
+__all__ = ['BicycleSimError', 'BuildError', 'IntegrationError', 'ParameterError',
+           'RecordingError', 'RunError', 'Simulator', 'load_parameters', 'load_run']
+
+
+def load_run(path):
+    """Load a recorded run (see :func:`bicycle_sim.recording.runs.load_run`)."""
+    from bicycle_sim.recording.runs import load_run as _load_run
+    return _load_run(path)

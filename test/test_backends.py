@@ -7,7 +7,10 @@ import warnings
 import numpy as np
 import pytest
 
-from bicycle_sim import Simulator, backend, codegen, names
+from bicycle_sim import Simulator
+from bicycle_sim.dynamics import backend
+from bicycle_sim.dynamics import codegen
+from bicycle_sim.dynamics import names
 
 
 @pytest.fixture(scope='module')

@@ -103,7 +103,7 @@ def test_ros2_run_resolution_starts_publishes_and_stops_on_sigint(install, monke
                PYTHONUNBUFFERED='1')
     # The built package, not the source tree, is what that environment imports.
     where = subprocess.run([sys.executable, '-c',
-                            'import bicycle_sim.node as n; print(n.__file__)'],
+                            'import bicycle_sim.ros.node as n; print(n.__file__)'],
                            env=env, capture_output=True, text=True, cwd=install, timeout=60)
     assert Path(where.stdout.strip()).is_relative_to(site), where.stdout + where.stderr
 

@@ -12,7 +12,7 @@ import pytest
 from scipy.linalg import expm
 
 from bicycle_sim import IntegrationError, Simulator, control
-from bicycle_sim.parameters import default_parameter_file
+from bicycle_sim.dynamics.parameters import default_parameter_file
 
 SPEEDS = (2.0, 3.0, 8.0)        # weave-unstable, weave-unstable, capsize-unstable
 CONTROL_PERIOD = 0.01           # s: the simulator node's default state rate, 100 Hz

@@ -176,9 +176,9 @@ def test_controller_keeps_the_bicycle_upright_over_dds(ros, tmp_path, speed):
     recorder = Recorder(ros, namespace)
     processes = Processes(tmp_path)
     try:
-        processes.start('bicycle_sim', 'bicycle_sim.node', namespace, initial_speed=speed,
+        processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
                         initial_roll_rate=0.5, real_time_factor=REAL_TIME_FACTOR)
-        processes.start('balance_controller', 'bicycle_sim.controller_node', namespace,
+        processes.start('balance_controller', 'bicycle_sim.ros.controller_node', namespace,
                         target_speed=speed)
         assert recorder.call(recorder.pause, SetBool.Request(data=True)).success
         # The controller answers the (frozen) state messages.
@@ -226,7 +226,7 @@ def test_without_the_controller_the_bicycle_falls(ros, tmp_path, speed):
     recorder = Recorder(ros, namespace)
     processes = Processes(tmp_path)
     try:
-        processes.start('bicycle_sim', 'bicycle_sim.node', namespace, initial_speed=speed,
+        processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
                         initial_roll_rate=0.5, real_time_factor=0.0)
         recorder.wait_for(lambda: recorder.fallen, STARTUP_TIMEOUT + RUN, 'fallen = true')
         # After the fall the simulator stops and keeps publishing the frozen state.
@@ -260,7 +260,7 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros, tmp_path):
     publisher = ros.create_publisher(JointState, f'{namespace}/state', 10)
     processes = Processes(tmp_path)
     try:
-        processes.start('balance_controller', 'bicycle_sim.controller_node', namespace,
+        processes.start('balance_controller', 'bicycle_sim.ros.controller_node', namespace,
                         target_speed=3.0, state_timeout=0.2)
         # No state yet: zero torques at state_timeout / 5 intervals.
         recorder.wait_for(lambda: len(recorder.steer_commands) >= 5, STARTUP_TIMEOUT,
@@ -304,7 +304,7 @@ def test_parameters_have_descriptors_ranges_and_validation(ros):
     from rcl_interfaces.msg import ParameterType
     from rclpy.parameter import Parameter
 
-    from bicycle_sim import controller_node
+    from bicycle_sim.ros import controller_node
     node = controller_node.BalanceControllerNode(context=ros.context)
     try:
         for spec in controller_node.PARAMETERS:

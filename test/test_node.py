@@ -45,7 +45,7 @@ from std_srvs.srv import SetBool, Trigger  # noqa: E402
 from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
 
 from bicycle_sim import Simulator  # noqa: E402
-from bicycle_sim.parameters import bicycle_file  # noqa: E402
+from bicycle_sim.dynamics.parameters import bicycle_file  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DOMAIN_ID = 1 + os.getpid() % 200
@@ -356,7 +356,7 @@ def wait_for_steps(probe, t_start, t_clock0, steps, topics=('state', 'joint_stat
 # tests that need no running node
 
 def test_config_file_holds_every_default():
-    from bicycle_sim.node import PARAMETERS
+    from bicycle_sim.ros.node import PARAMETERS
     data = yaml.safe_load((REPO / 'config' / 'bicycle_sim.yaml').read_text())
     (key, section), = data.items()
     assert key.endswith('bicycle_sim')
@@ -594,7 +594,7 @@ def test_reset_and_pause_services(bike, restore):
 
 
 def test_parameters_are_described_and_bad_updates_refused(bike):
-    from bicycle_sim.node import PARAMETERS
+    from bicycle_sim.ros.node import PARAMETERS
     names = [spec.name for spec in PARAMETERS]
     descriptors = bike.result(bike.params.describe_parameters(names)).descriptors
     for spec, d in zip(PARAMETERS, descriptors):
@@ -726,7 +726,7 @@ def test_markers(bike, core):
     # The rear frame member starts at the rear wheel centre.
     frame = markers[('frame', 0)]
     half = frame.scale.z / 2
-    from bicycle_sim.ros_conventions import rotation_from_quaternion
+    from bicycle_sim.interface.conventions import rotation_from_quaternion
     o = frame.pose.orientation
     axis = rotation_from_quaternion([o.x, o.y, o.z, o.w])[:, 2]
     start = np.array([frame.pose.position.x, frame.pose.position.y,

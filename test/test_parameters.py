@@ -12,12 +12,12 @@ import pytest
 import yaml
 
 try:
-    from bicycle_sim import parameters
+    from bicycle_sim.dynamics import parameters
 except ImportError:  # a source checkout that is not installed: use the tree this file is in
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from bicycle_sim import parameters
+    from bicycle_sim.dynamics import parameters
 
-from bicycle_sim.parameters import (
+from bicycle_sim.dynamics.parameters import (
     BENCHMARK_DESCRIPTIONS, BENCHMARK_PARAMETERS, MOORE_DESCRIPTIONS, MOORE_PARAMETERS,
     ParameterError, benchmark_to_moore, bicycle_file, default_parameter_file, load_parameters,
     validate_parameters,
@@ -396,14 +396,14 @@ def test_parameter_error_pickles():
 
 
 def test_bicycle_file_search_order(tmp_path, monkeypatch):
-    source_tree = Path(parameters.__file__).resolve().parent.parent / 'config' / 'bicycles'
+    source_tree = Path(parameters.__file__).resolve().parents[2] / 'config' / 'bicycles'
     assert bicycle_file('benchmark_moore') == source_tree / 'benchmark_moore.yaml'
     assert bicycle_file('benchmark.yaml') == source_tree / 'benchmark.yaml'
     with pytest.raises(ValueError, match='plain file name'):
         bicycle_file('../benchmark')
 
     # Pretend to be an installed module: no source tree, then the venv, then ament prefixes.
-    monkeypatch.setattr(parameters, '__file__', str(tmp_path / 'lib' / 'pkg' / 'parameters.py'))
+    monkeypatch.setattr(parameters, '__file__', str(tmp_path / 'lib' / 'pkg' / 'dynamics' / 'parameters.py'))
     monkeypatch.setattr(sys, 'prefix', str(tmp_path / 'venv'))
     share = Path('share') / 'bicycle_sim' / 'config' / 'bicycles'
     first, second = tmp_path / 'ws1', tmp_path / 'ws2'

@@ -8,7 +8,9 @@ import time
 
 import pytest
 
-from bicycle_sim import headless, ros_conventions as rc, runs
+from bicycle_sim.ros import headless
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.recording import runs
 
 rclpy = pytest.importorskip('rclpy')
 from rclpy.context import Context  # noqa: E402

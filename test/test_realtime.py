@@ -7,12 +7,12 @@ import time
 import pytest
 
 try:
-    from bicycle_sim import realtime
+    from bicycle_sim.loop import realtime
 except ImportError:  # a source checkout that is not installed: use the tree this file is in
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from bicycle_sim import realtime
+    from bicycle_sim.loop import realtime
 
-from bicycle_sim.realtime import FixedRateScheduler, LoopStatistics, sleep_until
+from bicycle_sim.loop.realtime import FixedRateScheduler, LoopStatistics, sleep_until
 
 
 def test_deadlines_are_computed_from_the_origin_without_accumulation():

@@ -12,13 +12,13 @@ import numpy as np
 import pytest
 
 try:
-    from bicycle_sim import ros_conventions as rc
+    from bicycle_sim.interface import conventions as rc
 except ImportError:  # a source checkout that is not installed: use the tree this file is in
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from bicycle_sim import ros_conventions as rc
+    from bicycle_sim.interface import conventions as rc
 
 from bicycle_sim import Simulator
-from bicycle_sim.names import COORDINATE_NAMES
+from bicycle_sim.dynamics.names import COORDINATE_NAMES
 
 UP = np.array([0.0, 0.0, 1.0])
 

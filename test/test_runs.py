@@ -16,7 +16,11 @@ import time
 import numpy as np
 import pytest
 
-from bicycle_sim import Simulator, analysis, cli, headless, recording, replay, runs
+from bicycle_sim import Simulator, cli, recording
+from bicycle_sim.recording import analysis
+from bicycle_sim.ros import headless
+from bicycle_sim.recording import replay
+from bicycle_sim.recording import runs
 
 TORQUES = """time,roll_torque,rear_wheel_torque,steer_torque
 0.5,,,1.5

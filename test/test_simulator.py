@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from bicycle_sim import Simulator
-from bicycle_sim.linear import critical_speeds
+from bicycle_sim.dynamics.linearisation import critical_speeds
 import reference_values as ref
 from reference_values import (CAPSIZE_SPEED, SEED_DERIVATIVE, SEED_STATE_ORDER,
                               TABLE2_EIGENVALUES, WEAVE_SPEED)

@@ -12,8 +12,9 @@ import math
 import numpy as np
 import pytest
 
-from bicycle_sim import linear, stability
-from bicycle_sim.parameters import BENCHMARK_PARAMETERS
+from bicycle_sim.dynamics import linearisation as linear
+from bicycle_sim.dynamics import stability
+from bicycle_sim.dynamics.parameters import BENCHMARK_PARAMETERS
 from reference_values import CAPSIZE_SPEED as CAPSIZE
 from reference_values import TABLE2_EIGENVALUES, WEAVE_SPEED as WEAVE
 
@@ -79,7 +80,7 @@ def test_second_bicycle_against_bicycleparameters(browser):
 
 def _benchmark_values():
     import yaml
-    from bicycle_sim.parameters import default_parameter_file
+    from bicycle_sim.dynamics.parameters import default_parameter_file
     with open(default_parameter_file()) as f:
         return yaml.safe_load(f)['parameters']
 

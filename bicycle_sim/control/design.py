@@ -89,7 +89,7 @@ def linear_model(sim, speed):
     signs (the order and signs of Meijaard et al. 2007).  ``sim`` is a
     :class:`bicycle_sim.Simulator`; its state is reset (upright at ``speed``).
     """
-    from bicycle_sim import linear
+    from bicycle_sim.dynamics import linearisation as linear
     speed = _check_speed(speed)
     A = linear.jacobian(sim._complex_backend(), sim.parameters['rr'], speed)
     sim.reset(speed=speed)
@@ -176,7 +176,7 @@ def design_schedule(parameters=None, speeds=DEFAULT_SCHEDULE_SPEEDS, weights=DEF
     bicycle); or pass a ``sim`` to use (its state is reset).  Raises ValueError for bad
     speeds or weights.
     """
-    from bicycle_sim import Simulator
+    from bicycle_sim.dynamics.simulator import Simulator
     speeds = np.asarray(speeds, dtype=float)
     if speeds.ndim != 1 or len(speeds) < 1 or not np.all(np.isfinite(speeds)):
         raise ValueError(f'schedule speeds must be a non-empty list of finite numbers, got '
@@ -318,7 +318,7 @@ def controller_for(parameters=None, target_speed=5.0, weights=DEFAULT_WEIGHTS,
                    speeds=DEFAULT_SCHEDULE_SPEEDS, speed_bandwidth=1.0, max_steer_torque=15.0,
                    max_rear_wheel_torque=30.0, sim=None):
     """Design and return a :class:`BalanceController` for a bicycle (None: the benchmark)."""
-    from bicycle_sim import Simulator
+    from bicycle_sim.dynamics.simulator import Simulator
     if sim is None:
         sim = Simulator(parameters)
     schedule = design_schedule(speeds=speeds, weights=weights, sim=sim)
@@ -343,7 +343,7 @@ def simulate_closed_loop(sim, controller, duration, control_period=0.01, delay=0
     ``steer`` [rad], ``speed`` [m/s], ``steer_torque``, ``rear_wheel_torque`` [N m] (as
     computed, before the delay); and ``fell`` (bool), ``fall_time`` (s or None).
     """
-    from bicycle_sim import IntegrationError
+    from bicycle_sim.errors import IntegrationError
     n = int(round(control_period / sim.dt))
     if n < 1 or abs(n * sim.dt - control_period) > 1e-9 * control_period:
         raise ValueError(f'control_period must be a multiple of dt = {sim.dt}, got '

@@ -38,11 +38,12 @@ from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
-from bicycle_sim import ParameterError, Simulator
+from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.errors import ParameterError
 from bicycle_sim import control
-from bicycle_sim import ros_conventions as rc
-from bicycle_sim.node import StartupError, declare_parameters, run
-from bicycle_sim.settings import ParameterSpec, resolve_bicycle
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.ros.node import StartupError, declare_parameters, run
+from bicycle_sim.interface.settings import ParameterSpec, resolve_bicycle
 
 NODE_NAME = 'balance_controller'
 _THROTTLE = 2.0   # s between repeated warnings

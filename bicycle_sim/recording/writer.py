@@ -31,16 +31,13 @@ import sys
 import threading
 import time
 from typing import Dict, Iterator, List, NamedTuple, Optional
+from bicycle_sim.errors import RecordingError
 
 PRIMITIVE_TYPES = frozenset((
     'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16',
     'int32', 'uint32', 'int64', 'uint64', 'string', 'wstring'))
 DEFINITION_SEPARATOR = '=' * 80
 ROSBAG2_VERSION = 9
-
-
-class RecordingError(RuntimeError):
-    """A recording cannot be written or read; the message names the file and the problem."""
 
 
 # --------------------------------------------------------------------------------------------

@@ -102,7 +102,7 @@ def step_with_commands(sim, clock, commands, events, next_event, target, on_rece
     command arrives or times out; ``stop()``, checked after each chunk, ends early.
     Returns the index of the next event not yet taken.
     """
-    from bicycle_sim import ros_conventions as rc
+    from bicycle_sim.interface import conventions as rc
     while sim.steps < target:
         now = clock.at(sim.steps)
         while next_event < len(events) and events[next_event][0] <= now:

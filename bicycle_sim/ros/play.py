@@ -51,7 +51,7 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
     """
     from rosgraph_msgs.msg import Clock
 
-    from bicycle_sim.ros_messages import stamp
+    from bicycle_sim.ros.messages import stamp
 
     contents = recording.read_mcap(path, decode=False)
     wanted = set(topics) if topics else set(contents.topics)

@@ -40,7 +40,8 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     max_abs_roll_rad, max_abs_steer_rad, distance_m, energy_relative_change,
     max_holonomic_residual_m, max_nonholonomic_residual_m_s, fell, fall_time_s.
     """
-    from bicycle_sim import IntegrationError, Simulator
+    from bicycle_sim.dynamics.simulator import Simulator
+    from bicycle_sim.errors import IntegrationError
 
     sim = Simulator(parameters, dt=dt)
     sim.reset(speed=speed, roll_rate=roll_rate, roll=roll, steer=steer, steer_rate=steer_rate)
@@ -110,7 +111,7 @@ def format_summary(s):
 
 
 def _cmd_generate(args):
-    from bicycle_sim import codegen
+    from bicycle_sim.dynamics import codegen
     start = time.perf_counter()
     directory, lib = codegen.generate(verbose=True)
     print(f'model code cache ready in {time.perf_counter() - start:.1f} s: {directory}')
@@ -122,9 +123,9 @@ def _cmd_generate(args):
 
 
 def _cmd_simulate(args):
-    from bicycle_sim import ros_conventions as rc
+    from bicycle_sim.interface import conventions as rc
     if args.output:
-        from bicycle_sim import headless
+        from bicycle_sim.ros import headless
         rate_hz = 1.0 / args.dt
         if abs(rate_hz - round(rate_hz)) > 1e-9 * rate_hz:
             raise ValueError(f'--dt must be 1/N s for a whole number N with --output, '
@@ -155,14 +156,14 @@ def _cmd_simulate(args):
 
 
 def _load_run(path):
-    from bicycle_sim import runs
+    from bicycle_sim.recording import runs
     return runs.load_run(path)
 
 
 def _cmd_analyze(args):
     import json
 
-    from bicycle_sim import analysis
+    from bicycle_sim.recording import analysis
     run = _load_run(args.path)
     summary = analysis.summarize(run)
     if args.csv:
@@ -181,7 +182,7 @@ def _cmd_analyze(args):
 def _cmd_replay(args):
     import json
 
-    from bicycle_sim import replay
+    from bicycle_sim.recording import replay
     result = replay.replay(_load_run(args.path))
     if args.json:
         print(json.dumps(result, indent=2))
@@ -194,8 +195,8 @@ def _cmd_replay(args):
 
 #: Verbs with their own argument parsers (they start ROS): verb -> (module, help).
 _DELEGATED = {
-    'play': ('bicycle_sim.play', 'republish a recording on its topics (needs rclpy)'),
-    'demo': ('bicycle_sim.demo', 'the node (and controller) with a recording: make run'),
+    'play': ('bicycle_sim.ros.play', 'republish a recording on its topics (needs rclpy)'),
+    'demo': ('bicycle_sim.cli.demo', 'the node (and controller) with a recording: make run'),
 }
 
 
@@ -238,14 +239,14 @@ def build_parser():
     rep.set_defaults(func=_cmd_replay)
     for verb, (_, text) in _DELEGATED.items():
         sub.add_parser(verb, help=text + f' (see bicycle_sim {verb} --help)', add_help=False)
-    from bicycle_sim import stability
+    from bicycle_sim.dynamics import stability
     stability.add_eig_parser(sub)
     return parser
 
 
 def main(argv=None):
     """Entry point of the ``bicycle_sim`` console script."""
-    from bicycle_sim.parameters import ParameterError
+    from bicycle_sim.dynamics.parameters import ParameterError
     from bicycle_sim.recording import RecordingError
     argv = sys.argv[1:] if argv is None else list(argv)
     if argv and argv[0] in _DELEGATED:

@@ -82,15 +82,16 @@ from std_msgs.msg import Bool, Float64
 from std_srvs.srv import SetBool, Trigger
 from visualization_msgs.msg import MarkerArray
 
-from bicycle_sim import IntegrationError, ParameterError, Simulator
-from bicycle_sim import ros_conventions as rc
-from bicycle_sim.commands import NAMES as COMMAND_NAMES, StepClock, TorqueCommands
+from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.errors import IntegrationError, ParameterError
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.loop.commands import NAMES as COMMAND_NAMES, StepClock, TorqueCommands
 from bicycle_sim.recording import McapRecorder, qos_profile, RecordingError
-from bicycle_sim.ros_messages import (BicycleMessages, COMMAND_TYPE, Snapshot, STATE_TOPICS,
+from bicycle_sim.ros.messages import (BicycleMessages, COMMAND_TYPE, Snapshot, STATE_TOPICS,
                                       stamp)
-from bicycle_sim.runs import run_metadata
-from bicycle_sim.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
-from bicycle_sim.settings import (INITIAL as _INITIAL, ON_FALL_CHOICES, PARAMETERS,
+from bicycle_sim.recording.runs import run_metadata
+from bicycle_sim.loop.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
+from bicycle_sim.interface.settings import (INITIAL as _INITIAL, ON_FALL_CHOICES, PARAMETERS,
                                   SPECS as _SPECS, publish_ratio, resolve_bicycle)
 
 NODE_NAME = 'bicycle_sim'

@@ -9,7 +9,7 @@ import math
 import os
 from typing import NamedTuple
 
-from bicycle_sim.parameters import bicycle_file
+from bicycle_sim.dynamics.parameters import bicycle_file
 
 _PI = math.pi
 

@@ -60,6 +60,7 @@ import sys
 from typing import Any, NamedTuple, Union
 
 import yaml
+from bicycle_sim.errors import ParameterError
 
 __all__ = [
     'BENCHMARK_DESCRIPTIONS',
@@ -223,33 +224,6 @@ _CONFIG_SUBDIR = Path('config') / 'bicycles'
 _SHARE_SUBDIR = Path('share') / 'bicycle_sim' / _CONFIG_SUBDIR
 
 ParameterSource = Union[None, str, os.PathLike, Mapping[str, Any]]
-
-
-class ParameterError(ValueError):
-    """Invalid bicycle parameters; the message lists every problem found, one per line.
-
-    Attributes
-    ----------
-    problems : list of str
-        One self-contained sentence per problem, naming the key, the bad value and what is
-        allowed, prefixed with ``path:line:`` when the parameters came from a file.
-    source : str or None
-        The file the parameters came from, if any.
-
-    """
-
-    def __init__(self, problems, source=None):
-        """Build the error from a list of problem descriptions and the optional file path."""
-        self.problems = list(problems)
-        self.source = None if source is None else str(source)
-        count = len(self.problems)
-        where = f' from {self.source}' if self.source else ''
-        header = f'invalid bicycle parameters{where}: {count} problem{"s" * (count != 1)}'
-        super().__init__('\n'.join([header] + ['  ' + problem for problem in self.problems]))
-
-    def __reduce__(self):
-        """Pickle with the original arguments (the default would pass only the message)."""
-        return (type(self), (self.problems, self.source))
 
 
 def benchmark_to_moore(bench: Mapping[str, float]) -> dict[str, float]:
@@ -457,7 +431,7 @@ def bicycle_file(name: str) -> Path:
     if not filename or Path(filename).name != filename:
         raise ValueError(f'bicycle file name {name!r} must be a plain file name, not a path')
     directories = [
-        Path(__file__).resolve().parent.parent / _CONFIG_SUBDIR,
+        Path(__file__).resolve().parents[2] / _CONFIG_SUBDIR,
         Path(sys.prefix) / _SHARE_SUBDIR,
     ]
     directories += [Path(prefix) / _SHARE_SUBDIR

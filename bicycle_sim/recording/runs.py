@@ -24,19 +24,17 @@ from typing import Dict, List, NamedTuple, Optional
 
 import numpy as np
 
-from bicycle_sim import recording, ros_conventions as rc
+from bicycle_sim.recording import writer as recording
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.errors import RunError
 
 FORMAT_VERSION = '1'
 COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
 
 
-class RunError(ValueError):
-    """A file is not a usable run; the message says which file and what is missing."""
-
-
 def run_metadata(sim, settings, source, clock_ns=0):
     """The metadata records (see the module docstring) for a run starting now from ``sim``."""
-    from bicycle_sim import codegen
+    from bicycle_sim.dynamics import codegen
     return {
         'bicycle_sim': {'format_version': FORMAT_VERSION, 'package_version': _version(),
                         'model_version': str(codegen.MODEL_VERSION),
@@ -90,7 +88,7 @@ class Run(NamedTuple):
     def dataframe(self):
         """The state series as a pandas DataFrame indexed by time [s] (model names)."""
         import pandas as pd
-        from bicycle_sim.names import COORDINATE_NAMES, SPEED_NAMES
+        from bicycle_sim.dynamics.names import COORDINATE_NAMES, SPEED_NAMES
         data = {name: self.q[:, i] for i, name in enumerate(COORDINATE_NAMES)}
         data |= {name: self.u[:, i] for i, name in enumerate(SPEED_NAMES)}
         if len(self.efforts) == len(self.time):

@@ -4,9 +4,10 @@ import math
 
 import numpy as np
 
-from bicycle_sim import backend as _backend
-from bicycle_sim import parameters as _parameters
-from bicycle_sim.names import COORDINATE_NAMES, INPUT_NAMES, SPEED_NAMES
+from bicycle_sim.dynamics import backend as _backend
+from bicycle_sim.dynamics import parameters as _parameters
+from bicycle_sim.dynamics.names import COORDINATE_NAMES, INPUT_NAMES, SPEED_NAMES
+from bicycle_sim.errors import IntegrationError
 
 # Index constants of Moore's q/u (0-based).
 _X, _Y, _YAW, _ROLL, _PITCH, _REAR, _STEER, _FRONT = range(8)
@@ -249,7 +250,7 @@ class Simulator:
             # q and u were not updated: make them those of the last good state.
             _, q, u = self._consistent(self._y, self._q5)
             self._q[:], self._u[:] = q, u
-            raise _backend.IntegrationError(err, self._time)
+            raise IntegrationError(err, _backend.error_message(err), self._time)
 
     # ----------------------------------------------------------------------------------
     # evaluation
@@ -260,7 +261,7 @@ class Simulator:
         q = self._q.copy()
         err, _, _, ud = self._backend.evaluate(self._y, q, T)
         if err:
-            raise _backend.IntegrationError(err, self._time)
+            raise IntegrationError(err, _backend.error_message(err), self._time)
         return ud
 
     def _given_state(self, q, u):
@@ -317,13 +318,13 @@ class Simulator:
         complex-step differentiation of the nonlinear model (exact to rounding error).
         Returned sorted by real part, then imaginary part.
         """
-        from bicycle_sim import linear
+        from bicycle_sim.dynamics import linearisation as linear
         return linear.eigenvalues(self._complex_backend(), self._parameters,
                                   _finite('speed', speed))
 
     def _complex_backend(self):
         if getattr(self, '_cbackend', None) is None:
-            from bicycle_sim import codegen
+            from bicycle_sim.dynamics import codegen
             self._cbackend = _backend.NumpyBackend(codegen.ensure_expressions(), self._p,
                                                    complex_step=True)
         return self._cbackend

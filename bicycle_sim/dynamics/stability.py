@@ -81,7 +81,8 @@ def analyse(parameters=None, speeds=None):
     ``weave_speed``, ``capsize_speed``  [m/s] found in [speeds[0], speeds[-1]], or None;
     ``stable``      n booleans: all real parts < 0.
     """
-    from bicycle_sim import Simulator, linear
+    from bicycle_sim.dynamics.simulator import Simulator
+    from bicycle_sim.dynamics import linearisation as linear
     speeds = np.arange(0.0, 10.0 + 5e-3, 0.01) if speeds is None else np.asarray(
         speeds, dtype=float)
     if speeds.ndim != 1 or len(speeds) < 2 or not np.all(np.isfinite(speeds)) or np.any(
@@ -237,7 +238,7 @@ def add_eig_parser(subparsers):
 
 def main(argv=None):
     """Run ``bicycle_sim eig`` with the arguments ``argv`` (after ``eig``); return the status."""
-    from bicycle_sim.parameters import ParameterError
+    from bicycle_sim.dynamics.parameters import ParameterError
     parser = argparse.ArgumentParser(prog='bicycle_sim')
     add_eig_parser(parser.add_subparsers(dest='command', required=True))
     args = parser.parse_args(['eig'] + list(sys.argv[1:] if argv is None else argv))

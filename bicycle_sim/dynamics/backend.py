@@ -18,7 +18,7 @@ import warnings
 
 import numpy as np
 
-from bicycle_sim import codegen
+from bicycle_sim.dynamics import codegen
 
 #: Index in q/u (0-based) of each entry of the integrated state y.
 Y_COORDINATES = (0, 1, 2, 3, 5, 6, 7)
@@ -39,15 +39,6 @@ _ERRORS = {
 def error_message(code):
     """What a backend error code means, in words."""
     return _ERRORS.get(code, f'error code {code}')
-
-
-class IntegrationError(RuntimeError):
-    """The model cannot be evaluated at a state (the state is left at the last good one)."""
-
-    def __init__(self, code, time=None):
-        self.code = code
-        where = '' if time is None else f' at t = {time:.6f} s'
-        super().__init__(f'integration failed{where}: {error_message(code)}')
 
 
 class CompiledBackend:

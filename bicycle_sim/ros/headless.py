@@ -16,10 +16,13 @@ import sys
 
 import numpy as np
 
-from bicycle_sim import IntegrationError, Simulator, ros_conventions as rc, settings as st
-from bicycle_sim.commands import NAMES, StepClock, step_with_commands, TorqueCommands
+from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.errors import IntegrationError
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.interface import settings as st
+from bicycle_sim.loop.commands import NAMES, StepClock, step_with_commands, TorqueCommands
 from bicycle_sim.recording import McapRecorder, qos_profile
-from bicycle_sim.runs import run_metadata
+from bicycle_sim.recording.runs import run_metadata
 
 
 def read_torques(path):
@@ -64,7 +67,7 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     """
     from rclpy.serialization import serialize_message
 
-    from bicycle_sim.ros_messages import (BicycleMessages, COMMAND_MESSAGE, COMMAND_TYPE,
+    from bicycle_sim.ros.messages import (BicycleMessages, COMMAND_MESSAGE, COMMAND_TYPE,
                                           FALLEN_MESSAGE, FALLEN_TOPIC, Snapshot, STATE_TOPICS)
     settings = st.defaults()
     unknown = sorted(set(overrides or {}) - set(settings))

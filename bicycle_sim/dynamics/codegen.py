@@ -29,6 +29,7 @@ import subprocess
 import sys
 import tempfile
 import time
+from bicycle_sim.errors import BuildError
 
 PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
 RUNTIME_SOURCE = PACKAGE_DIR / 'runtime.c'
@@ -77,7 +78,7 @@ def model_key():
     for path in _KEY_SOURCES:
         digest.update(path.read_bytes())
     # The generated code reads the parameters in this order.
-    from bicycle_sim.parameters import MOORE_PARAMETERS
+    from bicycle_sim.dynamics.parameters import MOORE_PARAMETERS
     digest.update(' '.join(MOORE_PARAMETERS).encode())
     digest.update(importlib.metadata.version('sympy').encode())
     digest.update(platform.python_version().encode())
@@ -192,17 +193,13 @@ def generate_sources(model):
 # Cache management
 
 
-class BuildError(RuntimeError):
-    """The C compiler failed on the generated code."""
-
-
 def ensure_expressions(verbose=False):
     """Make sure the generated sources exist in the cache; return their directory."""
     directory = model_dir()
     c_path, py_path = directory / 'model_expr.c', directory / 'model_expr.py'
     if c_path.exists() and py_path.exists():
         return directory
-    from bicycle_sim.model import WhippleModel
+    from bicycle_sim.dynamics.model import WhippleModel
     start = time.perf_counter()
     model = WhippleModel()
     derived = time.perf_counter()

@@ -13,7 +13,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64
 from visualization_msgs.msg import Marker, MarkerArray
 
-from bicycle_sim import ros_conventions as rc
+from bicycle_sim.interface import conventions as rc
 
 #: Published topics (relative names) with their message types, in publication order.
 STATE_TOPICS = {

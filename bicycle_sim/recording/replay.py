@@ -12,8 +12,9 @@ deviation after it is reported as it is.
 
 import numpy as np
 
-from bicycle_sim import Simulator, runs
-from bicycle_sim.commands import NAMES, StepClock, step_with_commands, TorqueCommands
+from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.recording import runs
+from bicycle_sim.loop.commands import NAMES, StepClock, step_with_commands, TorqueCommands
 
 
 def replay(run):

@@ -31,7 +31,7 @@ generated code is cached.
 import sympy as sm
 import sympy.physics.mechanics as me
 
-from bicycle_sim.parameters import MOORE_PARAMETERS
+from bicycle_sim.dynamics.parameters import MOORE_PARAMETERS
 
 #: Names of the eight coordinates and speeds in Moore's numbering (index i is q{i+1}).
 COORDINATES = ('q1', 'q2', 'q3', 'q4', 'q5', 'q6', 'q7', 'q8')

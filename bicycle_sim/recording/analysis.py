@@ -5,8 +5,8 @@ import pathlib
 
 import numpy as np
 
-from bicycle_sim import runs
-from bicycle_sim.names import COORDINATES, SPEEDS
+from bicycle_sim.recording import runs
+from bicycle_sim.dynamics.names import COORDINATES, SPEEDS
 
 
 def summarize(run):
@@ -41,7 +41,7 @@ def summarize(run):
         'note': run.note,
     }
     if run.bicycle:
-        from bicycle_sim import Simulator
+        from bicycle_sim.dynamics.simulator import Simulator
         sim = Simulator(run.bicycle, dt=float(run.info.get('dt', 0.001)))
         res = np.array([sim.constraint_residuals(q, u) for q, u in zip(run.q, run.u)])
         summary['max_holonomic_residual_m'] = float(res[:, 0].max())

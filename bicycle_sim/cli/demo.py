@@ -76,7 +76,8 @@ def main(argv=None):
         print(f'bicycle_sim demo: the simulator exited with status {node.returncode}',
               file=sys.stderr)
         return node.returncode
-    from bicycle_sim import analysis, runs
+    from bicycle_sim.recording import analysis
+    from bicycle_sim.recording import runs
     print(f'\nrecorded {path}')
     print(analysis.format_summary(analysis.summarize(runs.load_run(path))))
     return 0
