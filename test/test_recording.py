@@ -124,16 +124,42 @@ def test_a_killed_recording_keeps_all_but_the_last_second(tmp_path):
 
 
 def test_truncated_last_chunk_is_tolerated(tmp_path):
+    """Cut the file inside its last chunk: exactly the messages of the earlier chunks remain."""
     path = tmp_path / 'run.mcap'
-    rec = _record(path, n=300, flush_period=0.05)
-    time.sleep(0.2)
+    enc = _encoder('std_msgs/msg/Float64')
+    rec = _record(path, n=100, flush_period=0.05)
+    for batch in (1, 2):
+        time.sleep(0.2)   # more than the flush period: the messages so far are in chunks
+        for i in range(100 * batch, 100 * (batch + 1)):
+            rec.write('/steer_torque', enc({'data': i * 0.5}), 1_000_000_000 + i * 10_000_000)
     rec.close()
-    data = path.read_bytes()
+    full = recording.read_mcap(path)
+    assert full.complete and len(full.messages) == 300
+    from mcap.reader import make_reader
+    with open(path, 'rb') as f:
+        chunks = sorted(make_reader(f).get_summary().chunk_indexes,
+                        key=lambda c: c.chunk_start_offset)
+    assert len(chunks) >= 3   # one per batch at least
+    last = chunks[-1]
     cut = tmp_path / 'cut.mcap'
-    cut.write_bytes(data[:int(len(data) * 0.7)])
+    cut.write_bytes(path.read_bytes()[:last.chunk_start_offset + last.chunk_length // 2])
+
     contents = recording.read_mcap(cut)
-    assert not contents.complete and 'truncated' in contents.note
-    assert len(contents.messages) <= 300
+    assert not contents.complete and contents.note.startswith('truncated')
+    kept = [m for m in full.messages
+            if any(c.message_start_time <= m.log_time <= c.message_end_time
+                   for c in chunks[:-1])]
+    # the first two batches were flushed before the third was written; the last chunk is lost
+    assert 200 <= len(kept) < 300
+    def rows(messages):
+        return [(m.topic, m.msgtype, m.log_time, m.publish_time, m.message.data)
+                for m in messages]
+    assert rows(contents.messages) == rows(kept) == rows(full.messages[:len(kept)])
+    assert [m.log_time for m in contents.messages] == \
+        [1_000_000_000 + i * 10_000_000 for i in range(len(kept))]
+    assert [m.message.data for m in contents.messages] == [i * 0.5 for i in range(len(kept))]
+    assert contents.topics == full.topics and contents.qos == full.qos
+    assert contents.metadata['bicycle_sim'] == {'source': 'test'}   # written at the start
 
 
 def test_reader_rejects_what_is_not_mcap(tmp_path):
@@ -157,3 +183,34 @@ def test_recorder_refuses_bad_paths_and_unknown_topics(tmp_path):
     rec.close()
     with pytest.raises(recording.RecordingError, match='cannot create'):
         recording.McapRecorder(path)   # never overwrites a recording
+
+
+@pytest.mark.parametrize('records', [('bicycle_sim.settings',), ('bicycle_sim.parameters',),
+                                     ('bicycle_sim.settings', 'bicycle_sim.parameters')])
+def test_run_settings_are_read_from_either_record_name(tmp_path, records):
+    """bicycle_sim.settings; files recorded before hold them as bicycle_sim.parameters."""
+    from bicycle_sim.interface.conventions import STATE_NAMES
+    from bicycle_sim.recording import runs
+    metadata = {name: {'rate_hz': '100' if name == records[0] else '1'} for name in records}
+    path = tmp_path / 'run.mcap'
+    rec = recording.McapRecorder(path, metadata=metadata)
+    rec.add_topic('/state', 'sensor_msgs/msg/JointState')
+    rec.add_topic('/steer_torque', 'std_msgs/msg/Float64')
+    state = _encoder('sensor_msgs/msg/JointState')
+    stamps = [(1, 999_999_999), (1_000_000, 1), (1_700_000_000, 123_456_789)]
+    for sec, nanosec in stamps:
+        rec.write('/state', state({'header': {'stamp': {'sec': sec, 'nanosec': nanosec}},
+                                   'name': list(STATE_NAMES), 'position': [0.0] * 8,
+                                   'velocity': [0.0] * 8}), sec * 10**9 + nanosec)
+    rec.write('/steer_torque', _encoder('std_msgs/msg/Float64')({'data': 1.0}),
+              1_700_000_000_123_456_790)
+    rec.close()
+    run = runs.load_run(path)
+    assert run.settings == {'rate_hz': 100}
+    # the integer clocks are exactly the stamps and log times; seconds are derived from them
+    assert run.time_ns.dtype == 'int64'
+    assert run.time_ns.tolist() == [sec * 10**9 + nanosec for sec, nanosec in stamps]
+    assert run.time.tolist() == [t * 1e-9 for t in run.time_ns.tolist()]
+    steer = run.commands['steer_torque']
+    assert steer.time_ns.dtype == 'int64' and steer.time_ns.tolist() == [1_700_000_000_123_456_790]
+    assert run.fallen == run.fallen_ns == []

@@ -14,7 +14,7 @@ import subprocess
 import sys
 import time
 
-from bicycle_sim.cli import finite_float
+from bicycle_sim.cli.common import finite_float
 
 #: Time [s] the controller gets to design its gains and start before the simulator starts.
 CONTROLLER_HEAD_START = 3.0

@@ -6,6 +6,8 @@ pair ``(sec, nanosec)`` of ``builtin_interfaces/Time`` (the ROS layer builds the
 :func:`stamp_from_ns`).
 """
 
+from fractions import Fraction
+
 NS_PER_S = 1_000_000_000
 
 
@@ -18,6 +20,12 @@ def s_from_ns(nanoseconds):
     """Seconds [s] of an integer number of nanoseconds (a float; use it for display and
     physics, never to get back to nanoseconds)."""
     return nanoseconds * 1e-9
+
+
+def rate_of_step(dt):
+    """The step rate [Hz] of a step ``dt`` [s]: an int when dt is 1/N s, else a Fraction."""
+    rate = Fraction(1.0 / float(dt))
+    return int(rate) if rate.denominator == 1 else rate
 
 
 def stamp_from_ns(nanoseconds):
@@ -35,12 +43,14 @@ class StepClock:
 
     ``at(k)`` is the clock after k steps since the episode start ``offset_ns``; the node, the
     headless run and replay all use this one definition, so their clocks agree exactly.
+    ``rate_hz`` is an integer, or a :class:`fractions.Fraction` for a step that is not 1/N s
+    (the arithmetic stays exact).
     """
 
     __slots__ = ('rate_hz', 'offset_ns')
 
     def __init__(self, rate_hz, offset_ns=0):
-        self.rate_hz = int(rate_hz)
+        self.rate_hz = rate_hz if isinstance(rate_hz, Fraction) else int(rate_hz)
         self.offset_ns = int(offset_ns)
 
     def at(self, steps):

@@ -1,13 +1,16 @@
 """Torque commands as the simulator applies them: latest value, clamping, timeouts (ROS-free).
 
-The node and ``bicycle_sim replay`` share this logic, so a replay applies exactly the torques
-the node applied.  Times are the simulation clock in integer nanoseconds; values are in the
+:class:`bicycle_sim.loop.simulation.SimulationLoop` owns one :class:`TorqueCommands`, so the
+node, headless runs and replay apply exactly the same torques.  Times are the simulation clock in integer nanoseconds; values are in the
 command topics' (REP-103) signs, N m.
 """
 
 import math
 
-NAMES = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
+from bicycle_sim.interface.topics import COMMAND_TOPICS
+
+#: The command names, in the order of :meth:`TorqueCommands.active`.
+NAMES = COMMAND_TOPICS
 
 
 class TorqueCommands:
@@ -68,57 +71,3 @@ class TorqueCommands:
             values.append(self._value[name])
             change = expiry if change is None else min(change, expiry)
         return values, change
-
-
-class StepClock:
-    """The simulation clock of a fixed-step run: step counts <-> integer nanoseconds.
-
-    ``at(k)`` is the clock after k steps since the episode start ``offset_ns``; the node, the
-    headless run and replay all use this one definition, so their clocks agree exactly.
-    """
-
-    __slots__ = ('rate_hz', 'offset_ns')
-
-    def __init__(self, rate_hz, offset_ns=0):
-        self.rate_hz = int(rate_hz)
-        self.offset_ns = int(offset_ns)
-
-    def at(self, steps):
-        """Clock [ns] after ``steps`` steps."""
-        return self.offset_ns + steps * 1_000_000_000 // self.rate_hz
-
-    def steps_at(self, t_ns):
-        """The smallest step count whose clock is >= t_ns (integer maths, exact)."""
-        return -(-(t_ns - self.offset_ns) * self.rate_hz // 1_000_000_000)
-
-
-def step_with_commands(sim, clock, commands, events, next_event, target, on_receive=None,
-                       stop=None):
-    """Step sim to ``target`` steps applying torque commands as the node does.
-
-    events: (clock [ns], topic name, value) sorted by clock; those from ``next_event`` on
-    that fall due are taken by ``commands`` at the step boundary they fall on (and passed to
-    ``on_receive(name, value, clock_ns)``).  Steps are taken in chunks that end where a
-    command arrives or times out; ``stop()``, checked after each chunk, ends early.
-    Returns the index of the next event not yet taken.
-    """
-    from bicycle_sim.interface import conventions as rc
-    while sim.steps < target:
-        now = clock.at(sim.steps)
-        while next_event < len(events) and events[next_event][0] <= now:
-            _, name, value = events[next_event]
-            commands.receive(name, value, now)
-            if on_receive is not None:
-                on_receive(name, value, now)
-            next_event += 1
-        values, change = commands.active(now)
-        end = target
-        upcoming = events[next_event][0] if next_event < len(events) else None
-        for t_ns in (change, upcoming):
-            if t_ns is not None:
-                end = min(end, max(sim.steps + 1, clock.steps_at(t_ns)))
-        t4, t6, t7 = rc.torques_from_commands(*values)
-        sim.step(end - sim.steps, roll_torque=t4, rear_wheel_torque=t6, steer_torque=t7)
-        if stop is not None and stop():
-            break
-    return next_event

@@ -5,12 +5,13 @@ import pathlib
 
 import numpy as np
 
-from bicycle_sim.recording import runs
 from bicycle_sim.dynamics.names import COORDINATES, SPEEDS
+from bicycle_sim.loop.clock import s_from_ns
+from bicycle_sim.recording import runs
 
 
 def summarize(run):
-    """Summary of a run (a :class:`bicycle_sim.runs.Run`) as a JSON-ready dict.
+    """Summary of a run (a :class:`bicycle_sim.recording.runs.Run`) as a JSON-ready dict.
 
     Keys: duration_s, distance_m, min_speed_m_s, max_speed_m_s, max_abs_roll_rad,
     max_abs_steer_rad, fell, fall_time_s, max_holonomic_residual_m,
@@ -24,7 +25,7 @@ def summarize(run):
     sp = runs.speed(run)
     fall = runs.fall_time(run)
     summary = {
-        'duration_s': float(run.time[-1] - run.time[0]),
+        'duration_s': s_from_ns(int(run.time_ns[-1] - run.time_ns[0])),
         'distance_m': runs.distance(run),
         'min_speed_m_s': float(sp.min()),
         'max_speed_m_s': float(sp.max()),
@@ -88,7 +89,7 @@ def plot(run, directory):
 
     directory = pathlib.Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
-    t = run.time - run.time[0]
+    t = s_from_ns(run.time_ns - run.time_ns[0])
     paths = []
 
     rows = [(run.q[:, i], f'{e.name} [{e.unit}]') for i, e in enumerate(COORDINATES)]
@@ -111,8 +112,8 @@ def plot(run, directory):
         ax.plot(t, -run.efforts[:, 1], label='steer_torque applied (ROS sign)')
     for name, series in run.commands.items():
         if len(series.time):
-            ax.step(series.time - run.time[0], series.values, where='post', linestyle='--',
-                    label=f'{name} command')
+            ax.step(s_from_ns(series.time_ns - run.time_ns[0]), series.values, where='post',
+                    linestyle='--', label=f'{name} command')
     ax.set_xlabel('time [s]')
     ax.set_ylabel('torque [N m]')
     ax.grid(True, alpha=0.3)

@@ -1,10 +1,11 @@
-"""Re-simulate a recorded run from its parameters, initial state and torque commands.
+"""Re-simulate a recorded run from its bicycle parameters, initial state and torque commands.
 
 ``bicycle_sim replay RUN.mcap`` uses this: the bicycle parameters, step, settings (torque
 limits, command timeout) and initial state come from the run's metadata
-(:mod:`bicycle_sim.runs`); the torque commands are applied as the node applied them
-(:class:`bicycle_sim.commands.TorqueCommands`, stamped with the simulation clock at which they
-were received).  The result is compared with the recorded states at their stamps.
+(:mod:`bicycle_sim.recording.runs`); the torque commands are applied as the node applied
+them (:class:`bicycle_sim.loop.commands.TorqueCommands`, stamped with the simulation clock
+[ns] at which they were received, exactly as recorded).  The result is compared with the
+recorded states at their stamps [ns].
 
 A run with a reset (service or ``on_fall=reset``) is reproduced up to the reset only: the
 deviation after it is reported as it is.
@@ -13,8 +14,9 @@ deviation after it is reported as it is.
 import numpy as np
 
 from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.interface import settings as st
+from bicycle_sim.loop.simulation import SimulationLoop
 from bicycle_sim.recording import runs
-from bicycle_sim.loop.commands import NAMES, StepClock, step_with_commands, TorqueCommands
 
 
 def replay(run):
@@ -29,25 +31,21 @@ def replay(run):
     if missing:
         raise runs.RunError(f'{run.path}: cannot replay, the file has no '
                             f'{", ".join(missing)} (not recorded by bicycle_sim?)')
-    rate_hz = int(run.settings['rate_hz'])
-    sim = Simulator(run.bicycle, dt=1.0 / rate_hz)
+    settings = dict(st.defaults(), **run.settings)
+    sim = Simulator(run.bicycle, dt=1.0 / int(settings['rate_hz']))
     sim.set_state(run.initial_q, run.initial_u)
-    commands = TorqueCommands({n: run.settings[f'max_{n}'] for n in NAMES},
-                              int(round(float(run.settings['command_timeout']) * 1e9)))
-    events = sorted(((int(round(t * 1e9)), name, v)
-                     for name, series in run.commands.items()
-                     for t, v in zip(series.time, series.values)), key=lambda e: e[0])
-    clock = StepClock(rate_hz, run.initial_clock_ns)
-    next_event = 0
+    events = [(int(t_ns), name, v) for name, series in run.commands.items()
+              for t_ns, v in zip(series.time_ns, series.values)]
+    loop = SimulationLoop(sim, settings, clock_ns=run.initial_clock_ns, events=events,
+                          reset=False)
     deviation = 0.0
     compared = 0
-    for t, q_rec, u_rec in zip(run.time, run.q, run.u):
-        target = clock.steps_at(int(round(t * 1e9)))
-        next_event = step_with_commands(sim, clock, commands, events, next_event, target)
-        if sim.steps != target:
+    for t_ns, q_rec, u_rec in zip(run.time_ns, run.q, run.u):
+        target = loop.clock.steps_at(int(t_ns))
+        if loop.advance_to(target) != target:
             continue
         deviation = max(deviation, float(np.max(np.abs(sim.q - q_rec))),
                         float(np.max(np.abs(sim.u - u_rec))))
         compared += 1
     return {'max_state_deviation': deviation, 'samples_compared': compared,
-            'commands_applied': next_event, 'duration_s': sim.time}
+            'commands_applied': loop.commands_taken, 'duration_s': sim.time}

@@ -8,14 +8,19 @@ carries these MCAP metadata records, enough to reproduce the run from the file a
     code's cache key), ``backend``, ``source`` (``node`` or ``simulate``), ``dt`` [s].
 ``bicycle_sim.bicycle``
     The Moore parameters of the bicycle, name -> value (``repr`` of the float, exact).
-``bicycle_sim.parameters``
-    The run's settings (node parameters), name -> JSON value.
+``bicycle_sim.settings``
+    The run's settings (the node's ROS parameters), name -> JSON value.  Files recorded before
+    this name was introduced hold them as ``bicycle_sim.parameters``; :func:`load_run` reads
+    ``bicycle_sim.settings`` and falls back to ``bicycle_sim.parameters``.
 ``bicycle_sim.initial_state``
     ``q`` and ``u`` (JSON lists, Moore's q1..q8, u1..u8 after the reset) and ``clock_ns``
     (the simulation clock at the reset).
 
 :func:`load_run` gives the recorded series as NumPy arrays (in the model's conventions, the
-mapping of :mod:`bicycle_sim.ros_conventions` undone) and as a pandas DataFrame.
+mapping of :mod:`bicycle_sim.interface.conventions` undone) and as a pandas DataFrame.  Times
+are kept as the integer nanoseconds of the file (``time_ns``: state stamps, command and fall
+receive times) beside float seconds (``time``) derived from them with
+:mod:`bicycle_sim.loop.clock`, so nothing that needs a clock converts back from seconds.
 """
 
 import json
@@ -24,12 +29,15 @@ from typing import Dict, List, NamedTuple, Optional
 
 import numpy as np
 
-from bicycle_sim.recording import writer as recording
+from bicycle_sim.errors import RecordingError, RunError
 from bicycle_sim.interface import conventions as rc
-from bicycle_sim.errors import RunError
+from bicycle_sim.loop.clock import ns_from_stamp, s_from_ns
+from bicycle_sim.recording.reader import read_mcap
 
 FORMAT_VERSION = '1'
 COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
+SETTINGS_RECORD = 'bicycle_sim.settings'
+LEGACY_SETTINGS_RECORD = 'bicycle_sim.parameters'   # its name in files recorded before
 
 
 def run_metadata(sim, settings, source, clock_ns=0):
@@ -41,7 +49,7 @@ def run_metadata(sim, settings, source, clock_ns=0):
                         'model_key': codegen.model_key(),
                         'backend': sim.backend, 'source': source, 'dt': repr(sim.dt)},
         'bicycle_sim.bicycle': {k: repr(float(v)) for k, v in sim.parameters.items()},
-        'bicycle_sim.parameters': {k: json.dumps(v) for k, v in settings.items()},
+        SETTINGS_RECORD: {k: json.dumps(v) for k, v in settings.items()},
         'bicycle_sim.initial_state': {'q': json.dumps(sim.q.tolist()),
                                       'u': json.dumps(sim.u.tolist()),
                                       'clock_ns': str(int(clock_ns))},
@@ -57,10 +65,11 @@ def _version():
 
 
 class Series(NamedTuple):
-    """A scalar time series: time [s] (the message stamps) and values."""
+    """A scalar time series: times (float [s] and the exact integer [ns]) and values."""
 
-    time: np.ndarray
+    time: np.ndarray          # [s], s_from_ns(time_ns)
     values: np.ndarray
+    time_ns: np.ndarray       # np.int64 [ns]
 
 
 class Run(NamedTuple):
@@ -76,12 +85,14 @@ class Run(NamedTuple):
     initial_q: Optional[np.ndarray]
     initial_u: Optional[np.ndarray]
     initial_clock_ns: int
-    time: np.ndarray          # state stamps [s]
+    time: np.ndarray          # state stamps [s], s_from_ns(time_ns)
+    time_ns: np.ndarray       # state stamps [ns], np.int64
     q: np.ndarray             # (n, 8) Moore q1..q8
     u: np.ndarray             # (n, 8) Moore u1..u8
     efforts: np.ndarray       # (n, 2) applied (T6, T7) from joint_states, Moore signs
     commands: Dict[str, Series]   # received commands by topic name, ROS signs, receive time
-    fallen: List[float]       # stamps [s] at which `fallen` became true
+    fallen: List[float]       # receive times [s] at which `fallen` became true
+    fallen_ns: List[int]      # the same [ns]
     topics: Dict[str, str]
     message_counts: Dict[str, int]
 
@@ -97,10 +108,6 @@ class Run(NamedTuple):
         return pd.DataFrame(data, index=pd.Index(self.time, name='time'))
 
 
-def _stamp_s(header):
-    return header.stamp.sec + header.stamp.nanosec * 1e-9
-
-
 def _namespace(topics):
     for name in topics:
         if name.endswith('/state'):
@@ -108,11 +115,16 @@ def _namespace(topics):
     return None
 
 
-def load_run(path) -> Run:
-    """Load a recorded run; raises RunError if the file lacks what a run needs."""
+def _series(times_ns, values):
+    time_ns = np.array(times_ns, dtype=np.int64)
+    return Series(s_from_ns(time_ns), np.array(values), time_ns)
+
+
+def _read_run_file(path):
+    """The contents of a run file and its namespace; RunError if it is not a run."""
     try:
-        contents = recording.read_mcap(path)
-    except recording.RecordingError as exc:
+        contents = read_mcap(path)
+    except RecordingError as exc:
         raise RunError(str(exc)) from None
     ns = _namespace(contents.topics)
     if ns is None:
@@ -123,42 +135,56 @@ def load_run(path) -> Run:
         if contents.topics.get(topic) != msgtype:
             raise RunError(f'{contents.path}: topic {topic} has type '
                            f'{contents.topics.get(topic)!r}, expected {msgtype}')
+    return contents, ns
+
+
+def _collect(messages, ns):
+    """The series of a run's messages (see :class:`Run`) and the message counts by topic."""
     signs = np.array([rc.STATE_SIGNS[n] for n in rc.STATE_NAMES])
-    times, qs, us, efforts, fallen = [], [], [], [], []
+    times_ns, qs, us, efforts, fallen_ns = [], [], [], [], []
     commands = {name: ([], []) for name in COMMAND_TOPICS}
     counts: Dict[str, int] = {}
-    for m in contents.messages:
+    for m in messages:
         counts[m.topic] = counts.get(m.topic, 0) + 1
         rel = m.topic[len(ns) + 1:] if m.topic.startswith(ns + '/') else m.topic
         msg = m.message
         if rel == 'state':
             order = [list(msg.name).index(n) for n in rc.STATE_NAMES]
-            times.append(_stamp_s(msg.header))
+            times_ns.append(ns_from_stamp(msg.header.stamp))
             qs.append(np.asarray(msg.position)[order] * signs)
             us.append(np.asarray(msg.velocity)[order] * signs)
         elif rel == 'joint_states':
             e = list(msg.effort)
             efforts.append((-e[0], -e[1]))   # ROS efforts are (-T6, -T7, 0)
         elif rel in commands:
-            commands[rel][0].append(m.log_time * 1e-9)
+            commands[rel][0].append(m.log_time)
             commands[rel][1].append(msg.data)
         elif rel == 'fallen' and msg.data:
-            fallen.append(m.log_time * 1e-9)
+            fallen_ns.append(int(m.log_time))
+    time_ns = np.array(times_ns, dtype=np.int64)
+    return dict(
+        time=s_from_ns(time_ns), time_ns=time_ns,
+        q=np.array(qs).reshape(-1, 8), u=np.array(us).reshape(-1, 8),
+        efforts=np.array(efforts).reshape(-1, 2),
+        commands={k: _series(t, v) for k, (t, v) in commands.items()},
+        fallen=[s_from_ns(t) for t in fallen_ns], fallen_ns=fallen_ns, message_counts=counts)
+
+
+def load_run(path) -> Run:
+    """Load a recorded run; raises RunError if the file lacks what a run needs."""
+    contents, ns = _read_run_file(path)
     meta = contents.metadata
-    info = meta.get('bicycle_sim', {})
     init = meta.get('bicycle_sim.initial_state', {})
+    settings = meta.get(SETTINGS_RECORD, meta.get(LEGACY_SETTINGS_RECORD, {}))
     return Run(
         path=contents.path, complete=contents.complete, note=contents.note, namespace=ns,
-        info=info,
+        info=meta.get('bicycle_sim', {}),
         bicycle={k: float(v) for k, v in meta.get('bicycle_sim.bicycle', {}).items()},
-        settings={k: json.loads(v) for k, v in meta.get('bicycle_sim.parameters', {}).items()},
+        settings={k: json.loads(v) for k, v in settings.items()},
         initial_q=np.array(json.loads(init['q'])) if 'q' in init else None,
         initial_u=np.array(json.loads(init['u'])) if 'u' in init else None,
         initial_clock_ns=int(init.get('clock_ns', 0)),
-        time=np.array(times), q=np.array(qs).reshape(-1, 8), u=np.array(us).reshape(-1, 8),
-        efforts=np.array(efforts).reshape(-1, 2),
-        commands={k: Series(np.array(t), np.array(v)) for k, (t, v) in commands.items()},
-        fallen=fallen, topics=contents.topics, message_counts=counts)
+        topics=contents.topics, **_collect(contents.messages, ns))
 
 
 def speed(run):

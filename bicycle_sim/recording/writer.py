@@ -1,4 +1,4 @@
-"""Record runs to rosbag2-compatible MCAP files and read them back (ROS-free).
+"""Record runs to rosbag2-compatible MCAP files (ROS-free).
 
 Writing (:class:`McapRecorder`) follows rosbag2's MCAP storage plugin (Jazzy):
 
@@ -17,112 +17,20 @@ Writing (:class:`McapRecorder`) follows rosbag2's MCAP storage plugin (Jazzy):
 
 Writes go through a queue to a writer thread, so recording costs the caller only a queue put.
 
-Reading (:func:`read_mcap`) takes complete files and files without a summary, tolerating a
-truncated last record (a crashed recording), and says which it was.
+The message definitions come from :mod:`bicycle_sim.recording.definitions`; reading back is
+:func:`bicycle_sim.recording.reader.read_mcap`.
 """
 
-import json
-import os
 import pathlib
 import queue
-import re
-import struct
-import sys
 import threading
 import time
-from typing import Dict, Iterator, List, NamedTuple, Optional
+from typing import Dict, NamedTuple, Optional
+
 from bicycle_sim.errors import RecordingError
+from bicycle_sim.recording.definitions import message_definition, type_hash
 
-PRIMITIVE_TYPES = frozenset((
-    'bool', 'byte', 'char', 'float32', 'float64', 'int8', 'uint8', 'int16', 'uint16',
-    'int32', 'uint32', 'int64', 'uint64', 'string', 'wstring'))
-DEFINITION_SEPARATOR = '=' * 80
 ROSBAG2_VERSION = 9
-
-
-# --------------------------------------------------------------------------------------------
-# message definitions
-
-
-def interface_share_dirs():
-    """Directories that may hold ``<pkg>/msg/<Type>.msg``: sys.prefix/share, AMENT_PREFIX_PATH."""
-    dirs = [pathlib.Path(sys.prefix) / 'share']
-    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep):
-        if prefix:
-            dirs.append(pathlib.Path(prefix) / 'share')
-    return dirs
-
-
-def _interface_file(msgtype, suffix):
-    pkg, kind, name = _split_type(msgtype)
-    tried = []
-    for share in interface_share_dirs():
-        path = share / pkg / kind / f'{name}{suffix}'
-        if path.is_file():
-            return path
-        tried.append(str(path))
-    raise RecordingError(f'no {suffix} file for {msgtype}; looked in: {", ".join(tried)}')
-
-
-def _split_type(msgtype):
-    parts = msgtype.split('/')
-    if len(parts) == 2:
-        return parts[0], 'msg', parts[1]
-    if len(parts) == 3:
-        return tuple(parts)
-    raise RecordingError(f'not a ROS message type name: {msgtype!r} (expected pkg/msg/Type)')
-
-
-def _field_types(text, package):
-    """Full names of the non-primitive field types used in a .msg text."""
-    found = []
-    for line in text.splitlines():
-        line = line.split('#', 1)[0].strip()
-        if not line:
-            continue
-        type_token = line.split()[0]
-        if re.match(r'\w+\s*=', line[len(type_token):].strip()):
-            continue   # a constant: TYPE NAME=VALUE
-        base = type_token.split('[', 1)[0].split('<=', 1)[0]
-        if base in PRIMITIVE_TYPES:
-            continue
-        if '/' not in base:
-            base = f'{package}/{base}'
-        pkg, _, name = _split_type(base)
-        found.append(f'{pkg}/msg/{name}')
-    return found
-
-
-def message_definition(msgtype):
-    """The complete ``ros2msg`` definition of msgtype (rosbag2's layout), from .msg files."""
-    pkg, kind, name = _split_type(msgtype)
-    root = f'{pkg}/{kind}/{name}'
-    text = _interface_file(root, '.msg').read_text()
-    parts = [text.rstrip('\n')]
-    seen = {root}
-    pending = _field_types(text, pkg)
-    while pending:
-        dep = pending.pop(0)
-        if dep in seen:
-            continue
-        seen.add(dep)
-        dep_text = _interface_file(dep, '.msg').read_text()
-        parts += [DEFINITION_SEPARATOR, f'MSG: {dep}', dep_text.rstrip('\n')]
-        pending += _field_types(dep_text, dep.split('/')[0])
-    return '\n'.join(parts) + '\n'
-
-
-def type_hash(msgtype):
-    """The RIHS01 type description hash of msgtype from its .json file, or '' if unknown."""
-    try:
-        data = json.loads(_interface_file(msgtype, '.json').read_text())
-    except (RecordingError, ValueError):
-        return ''
-    pkg, kind, name = _split_type(msgtype)
-    for entry in data.get('type_hashes', []):
-        if entry.get('type_name') == f'{pkg}/{kind}/{name}':
-            return entry.get('hash_string', '')
-    return ''
 
 
 # --------------------------------------------------------------------------------------------
@@ -314,99 +222,3 @@ class McapRecorder:
 
     def __exit__(self, *exc):
         self.close()
-
-
-# --------------------------------------------------------------------------------------------
-# reading
-
-
-class RecordedMessage(NamedTuple):
-    """One message read back: topic, type, times [ns] and the decoded message (or CDR bytes)."""
-
-    topic: str
-    msgtype: str
-    log_time: int
-    publish_time: int
-    message: object
-
-
-class RecordingContents(NamedTuple):
-    """Everything read from an MCAP file."""
-
-    path: pathlib.Path
-    profile: str
-    topics: Dict[str, str]          # topic -> message type
-    qos: Dict[str, str]             # topic -> offered_qos_profiles YAML
-    metadata: Dict[str, Dict[str, str]]
-    messages: List[RecordedMessage]
-    complete: bool                  # the file has its footer (it was closed properly)
-    note: str                       # how the file ended, in words
-
-
-def _records(path) -> Iterator:
-    from mcap.stream_reader import StreamReader
-    with open(path, 'rb') as f:
-        reader = StreamReader(f, skip_magic=False, emit_chunks=False)
-        yield from reader.records
-
-
-def read_mcap(path, decode=True) -> RecordingContents:
-    """Read an MCAP file written by this project (or any ros2-profile MCAP).
-
-    With decode=False the messages are left as their CDR bytes.
-    Files without a summary (a crashed recording) are read up to the last complete record;
-    ``complete`` is then False and ``note`` says where the file ended.
-    """
-    from mcap import records as r
-    from mcap.exceptions import McapError
-
-    path = pathlib.Path(path)
-    if not path.is_file():
-        raise RecordingError(f'no such file: {path}')
-    with open(path, 'rb') as f:
-        magic = f.read(8)
-    if magic != b'\x89MCAP0\r\n':
-        raise RecordingError(f'not an MCAP file: {path}')
-    decoders = {}
-    schemas, channels = {}, {}
-    topics, qos, metadata, messages = {}, {}, {}, []
-    profile = ''
-    complete = False
-    note = 'complete'
-    decoder_factory = None
-    if decode:
-        from mcap_ros2.decoder import DecoderFactory
-        decoder_factory = DecoderFactory()
-    try:
-        for rec in _records(path):
-            if isinstance(rec, r.Header):
-                profile = rec.profile
-            elif isinstance(rec, r.Schema):
-                schemas[rec.id] = rec
-            elif isinstance(rec, r.Channel):
-                channels[rec.id] = rec
-                schema = schemas.get(rec.schema_id)
-                topics[rec.topic] = schema.name if schema else ''
-                qos[rec.topic] = rec.metadata.get('offered_qos_profiles', '')
-            elif isinstance(rec, r.Metadata):
-                metadata[rec.name] = dict(rec.metadata)
-            elif isinstance(rec, r.Message):
-                channel = channels[rec.channel_id]
-                schema = schemas[channel.schema_id]
-                msg = bytes(rec.data)
-                if decode:
-                    dec = decoders.get(schema.id)
-                    if dec is None:
-                        dec = decoders[schema.id] = decoder_factory.decoder_for(
-                            channel.message_encoding, schema)
-                    msg = dec(rec.data)
-                messages.append(RecordedMessage(channel.topic, schema.name, rec.log_time,
-                                                rec.publish_time, msg))
-            elif isinstance(rec, r.Footer):
-                complete = True
-    except (McapError, EOFError, ValueError, KeyError, OSError, struct.error) as exc:
-        note = f'truncated: read up to the last complete record ({type(exc).__name__})'
-    if not complete and note == 'complete':
-        note = 'truncated: the file ends without a summary'
-    messages.sort(key=lambda m: m.log_time)
-    return RecordingContents(path, profile, topics, qos, metadata, messages, complete, note)

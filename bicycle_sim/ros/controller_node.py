@@ -1,12 +1,12 @@
 """The ROS 2 node ``balance_controller``: keeps the simulated bicycle upright at a target speed.
 
 A thin layer over :mod:`bicycle_sim.control` (the gain design and the control law, ROS-free);
-sign conversions come from :mod:`bicycle_sim.ros_conventions`.  All names are relative, so it
+sign conversions come from :mod:`bicycle_sim.interface.conventions`.  All names are relative, so it
 runs in the namespace of the bicycle it controls.
 
 Subscription
     ``state`` (sensor_msgs/JointState)  the simulator's coordinates and rates by name, ROS
-        signs (``bicycle_sim.node``).  The control law runs once per message (the simulator's
+        signs (``bicycle_sim.ros.node``).  The control law runs once per message (the simulator's
         ``publish_rate_hz``, 100 Hz by default: keep it at 50 Hz or more) and publishes at
         once; the speed loop's integral advances by the difference of the message stamps
         (simulation time), so the controller follows any ``real_time_factor`` without
@@ -21,7 +21,7 @@ Publications (``std_msgs/msg/Float64``, N m, REP-103 signs)
     warns (throttled) until messages come back; before the first message it does the same
     but only logs once that it is waiting.
 
-Parameters: :data:`PARAMETERS` (``ros2 param describe`` gives units and ranges).  The gains
+Parameters: :data:`SETTINGS` (``ros2 param describe`` gives units and ranges).  The gains
 are designed at start-up on the exact linearisation of the ``bicycle`` parameter file, which
 must be the one the simulator runs.
 """
@@ -30,20 +30,21 @@ import math
 import sys
 import time
 
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
-from rclpy.qos import QoSProfile
 from rclpy.task import Future
 from sensor_msgs.msg import JointState
 from std_msgs.msg import Float64
 
+from bicycle_sim import control
 from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.errors import ParameterError
-from bicycle_sim import control
-from bicycle_sim.interface import conventions as rc
-from bicycle_sim.ros.node import StartupError, declare_parameters, run
-from bicycle_sim.interface.settings import ParameterSpec, resolve_bicycle
+from bicycle_sim.interface import conventions as rc, topics
+from bicycle_sim.interface.settings import resolve_bicycle, SettingSpec
+from bicycle_sim.loop.clock import ns_from_stamp, s_from_ns
+from bicycle_sim.ros.messages import qos_profile
+from bicycle_sim.ros.runner import run, StartupError
+from bicycle_sim.ros.settings import declare_settings, validation_result
 
 NODE_NAME = 'balance_controller'
 _THROTTLE = 2.0   # s between repeated warnings
@@ -52,41 +53,41 @@ MAX_INTEGRATION_STEP = 0.1
 _W = control.DEFAULT_WEIGHTS
 
 #: Every parameter of the node.
-PARAMETERS = (
-    ParameterSpec('target_speed', 4.6, 'Forward speed [m/s] the rear wheel torque holds.',
+SETTINGS = (
+    SettingSpec('target_speed', 4.6, 'Forward speed [m/s] the rear wheel torque holds.',
                   (0.0, 30.0)),
-    ParameterSpec('max_steer_torque', 15.0, 'steer_torque commands are limited to +/- this '
+    SettingSpec('max_steer_torque', 15.0, 'steer_torque commands are limited to +/- this '
                   '[N m].', (0.01, 1000.0)),
-    ParameterSpec('max_rear_wheel_torque', 30.0, 'rear_wheel_torque commands are limited to '
+    SettingSpec('max_rear_wheel_torque', 30.0, 'rear_wheel_torque commands are limited to '
                   '+/- this [N m].', (0.01, 1000.0)),
-    ParameterSpec('speed_bandwidth', 1.0, 'Both poles of the PI speed loop are placed at '
+    SettingSpec('speed_bandwidth', 1.0, 'Both poles of the PI speed loop are placed at '
                   '-speed_bandwidth [rad/s] (gains from the model\'s d(speed\')/d(torque)).',
                   (0.01, 20.0), read_only=True),
-    ParameterSpec('state_timeout', 0.5, 'No state message for this long [s, wall clock]: '
+    SettingSpec('state_timeout', 0.5, 'No state message for this long [s, wall clock]: '
                   'publish zero torques and warn.', (0.01, 60.0)),
-    ParameterSpec('bicycle', 'benchmark', 'Bicycle parameter file the gains are designed for '
+    SettingSpec('bicycle', 'benchmark', 'Bicycle parameter file the gains are designed for '
                   '(a path, or a name shipped in share/bicycle_sim/config/bicycles); must be '
                   'the simulator\'s.', read_only=True),
-    ParameterSpec('schedule_min_speed', 0.5, 'Lowest LQR design speed [m/s]; below it the '
+    SettingSpec('schedule_min_speed', 0.5, 'Lowest LQR design speed [m/s]; below it the '
                   'gains of this speed are used.', (0.05, 50.0), read_only=True),
-    ParameterSpec('schedule_max_speed', 12.0, 'Highest LQR design speed [m/s]; above it the '
+    SettingSpec('schedule_max_speed', 12.0, 'Highest LQR design speed [m/s]; above it the '
                   'gains of this speed are used.', (0.1, 50.0), read_only=True),
-    ParameterSpec('schedule_step', 0.25, 'Spacing of the LQR design speeds [m/s]; gains are '
+    SettingSpec('schedule_step', 0.25, 'Spacing of the LQR design speeds [m/s]; gains are '
                   'interpolated linearly in between.', (0.01, 10.0), read_only=True),
-    ParameterSpec('bryson_roll', _W.roll, 'LQR weight (Bryson): acceptable roll [rad].',
+    SettingSpec('bryson_roll', _W.roll, 'LQR weight (Bryson): acceptable roll [rad].',
                   (1e-4, 10.0), read_only=True),
-    ParameterSpec('bryson_steer', _W.steer, 'LQR weight (Bryson): acceptable steer [rad].',
+    SettingSpec('bryson_steer', _W.steer, 'LQR weight (Bryson): acceptable steer [rad].',
                   (1e-4, 10.0), read_only=True),
-    ParameterSpec('bryson_roll_rate', _W.roll_rate, 'LQR weight (Bryson): acceptable roll '
+    SettingSpec('bryson_roll_rate', _W.roll_rate, 'LQR weight (Bryson): acceptable roll '
                   'rate [rad/s].', (1e-4, 100.0), read_only=True),
-    ParameterSpec('bryson_steer_rate', _W.steer_rate, 'LQR weight (Bryson): acceptable steer '
+    SettingSpec('bryson_steer_rate', _W.steer_rate, 'LQR weight (Bryson): acceptable steer '
                   'rate [rad/s].', (1e-4, 100.0), read_only=True),
-    ParameterSpec('bryson_steer_torque', _W.steer_torque, 'LQR weight (Bryson): acceptable '
+    SettingSpec('bryson_steer_torque', _W.steer_torque, 'LQR weight (Bryson): acceptable '
                   'steer torque [N m].', (1e-4, 1000.0), read_only=True),
-    ParameterSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
+    SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
                   '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
 )
-_SPECS = {spec.name: spec for spec in PARAMETERS}
+_SPECS = {spec.name: spec for spec in SETTINGS}
 #: State entries the control law reads.
 _NEEDED = ('x', 'y', 'yaw', 'roll', 'steer')
 
@@ -108,7 +109,7 @@ class BalanceControllerNode(Node):
 
     def __init__(self, **kwargs):
         super().__init__(NODE_NAME, **kwargs)
-        p = declare_parameters(self, PARAMETERS)
+        p = declare_settings(self, SETTINGS)
         try:
             path = resolve_bicycle(p['bicycle'])
             weights = control.BrysonWeights(
@@ -136,13 +137,15 @@ class BalanceControllerNode(Node):
         self._stale = False
         self._received = 0
 
-        qos = QoSProfile(depth=10)
-        self._pub_steer = self.create_publisher(Float64, 'steer_torque', qos)
-        self._pub_rear = self.create_publisher(Float64, 'rear_wheel_torque', qos)
+        def qos(name):
+            return qos_profile(topics.topic(name).qos)
+        self._pub_steer = self.create_publisher(Float64, 'steer_torque', qos('steer_torque'))
+        self._pub_rear = self.create_publisher(Float64, 'rear_wheel_torque',
+                                               qos('rear_wheel_torque'))
         self._steer_msg, self._rear_msg = Float64(), Float64()
-        self.create_subscription(JointState, 'state', self._on_state, qos)
-        self.add_on_set_parameters_callback(self._validate_parameters)
-        self.add_post_set_parameters_callback(self._apply_parameters)
+        self.create_subscription(JointState, 'state', self._on_state, qos('state'))
+        self.add_on_set_parameters_callback(self._validate_settings)
+        self.add_post_set_parameters_callback(self._apply_settings)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._watchdog = self.create_timer(max(0.01, self._state_timeout / 5.0),
                                            self._check_state, clock=steady)
@@ -190,10 +193,10 @@ class BalanceControllerNode(Node):
             self.get_logger().warn('non-finite state message ignored',
                                    throttle_duration_sec=_THROTTLE)
             return
-        stamp_ns = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+        stamp_ns = ns_from_stamp(msg.header.stamp)
         dt = 0.0
         if self._last_stamp_ns is not None:
-            dt = (stamp_ns - self._last_stamp_ns) * 1e-9
+            dt = s_from_ns(stamp_ns - self._last_stamp_ns)
             if not 0.0 < dt <= MAX_INTEGRATION_STEP:
                 dt = 0.0
         self._last_stamp_ns = stamp_ns
@@ -244,19 +247,11 @@ class BalanceControllerNode(Node):
         if not self.finished.done():
             self.finished.set_result(True)
 
-    def _validate_parameters(self, parameters):
+    def _validate_settings(self, parameters):
         """Refuse a live update the control law rejects (types, ranges: checked by rclpy)."""
-        problems = []
-        for param in parameters:
-            if param.name not in _SPECS:
-                continue
-            if isinstance(param.value, float) and not math.isfinite(param.value):
-                problems.append(f'{param.name} must be finite, got {param.value!r}')
-        if problems:
-            return SetParametersResult(successful=False, reason='; '.join(problems))
-        return SetParametersResult(successful=True)
+        return validation_result(parameters, _SPECS)
 
-    def _apply_parameters(self, parameters):
+    def _apply_settings(self, parameters):
         for param in parameters:
             if param.name in ('target_speed', 'max_steer_torque', 'max_rear_wheel_torque'):
                 self._controller.configure(**{param.name: param.value})
@@ -265,7 +260,7 @@ class BalanceControllerNode(Node):
 
 
 def main(args=None):
-    """The ``balance_controller`` executable (see :func:`bicycle_sim.node.run`)."""
+    """The ``balance_controller`` executable (see :func:`bicycle_sim.ros.runner.run`)."""
     return run(BalanceControllerNode, NODE_NAME, args)
 
 

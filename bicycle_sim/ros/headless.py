@@ -1,28 +1,29 @@
 """``bicycle_sim simulate --output RUN.mcap``: the node's run without a ROS graph.
 
-Same model, settings (:mod:`bicycle_sim.settings`), command logic
-(:class:`bicycle_sim.commands.TorqueCommands`), messages (:mod:`bicycle_sim.ros_messages`) and
-recording format as the node, stepped as fast as possible.  Torques come from an optional CSV
+Same model, settings (:mod:`bicycle_sim.interface.settings`), loop
+(:class:`bicycle_sim.loop.simulation.SimulationLoop`: commands, clock, falls), messages
+(:mod:`bicycle_sim.ros.messages`) and recording format as the node, stepped as fast as
+possible.  Torques come from an optional CSV
 file with a header row ``time,roll_torque,rear_wheel_torque,steer_torque`` (time [s] from the
 start, torques [N m] in the command topics' REP-103 signs; an empty cell means no new command
 on that topic); each row is a command received at that time, recorded on its topic like the
-node records received commands.  The loop statistics (``diagnostics``) are the node's only
-topic not written: there is no real-time loop here.
+node records received commands.  The loop statistics (``/diagnostics``) and ``/clock`` are
+the node's topics not written (:data:`bicycle_sim.interface.topics.TOPICS`, ``headless``).
 """
 
 import csv
 import math
 import sys
 
-import numpy as np
+from std_msgs.msg import Bool, Float64
 
 from bicycle_sim.dynamics.simulator import Simulator
-from bicycle_sim.errors import IntegrationError
-from bicycle_sim.interface import conventions as rc
-from bicycle_sim.interface import settings as st
-from bicycle_sim.loop.commands import NAMES, StepClock, step_with_commands, TorqueCommands
-from bicycle_sim.recording import McapRecorder, qos_profile
-from bicycle_sim.recording.runs import run_metadata
+from bicycle_sim.interface import settings as st, topics
+from bicycle_sim.loop.clock import ns_from_s
+from bicycle_sim.loop.commands import NAMES
+from bicycle_sim.loop.simulation import SimulationLoop
+from bicycle_sim.ros.messages import BicycleMessages, Snapshot
+from bicycle_sim.ros.record import RunRecorder
 
 
 def read_torques(path):
@@ -52,7 +53,7 @@ def read_torques(path):
                         except ValueError:
                             raise ValueError(f'{path}:{line}: {name} must be a number, '
                                              f'got {cell!r}') from None
-                        events.append((int(round(t * 1e9)), name, value))
+                        events.append((ns_from_s(t), name, value))
     except OSError as exc:
         raise ValueError(f'cannot read torques file {path}: {exc.strerror}') from None
     events.sort(key=lambda e: e[0])
@@ -64,11 +65,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
 
     overrides: settings (node parameter names) that differ from the defaults, e.g.
     {'initial_speed': 3.0}; torques: a CSV path (see the module docstring) or None.
+    The run ends at ``duration`` [s], at a fall or when the integration fails.
     """
-    from rclpy.serialization import serialize_message
-
-    from bicycle_sim.ros.messages import (BicycleMessages, COMMAND_MESSAGE, COMMAND_TYPE,
-                                          FALLEN_MESSAGE, FALLEN_TOPIC, Snapshot, STATE_TOPICS)
     settings = st.defaults()
     unknown = sorted(set(overrides or {}) - set(settings))
     if unknown:
@@ -77,73 +75,49 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     settings.update(overrides or {})
     settings.pop('record')
     settings['real_time_factor'] = 0.0   # as fast as possible
-    rate_hz = int(settings['rate_hz'])
-    ratio = st.publish_ratio(rate_hz, settings['publish_rate_hz'])
+    st.check(settings)
     events = read_torques(torques) if torques else []
-
-    sim = Simulator(st.resolve_bicycle(settings['bicycle']), dt=1.0 / rate_hz)
+    sim = Simulator(st.resolve_bicycle(settings['bicycle']), dt=1.0 / settings['rate_hz'])
     messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'])
-    sim.reset(**rc.initial_conditions_to_moore(
-        **{name: settings['initial_' + name] for name in st.INITIAL}))
-    commands = TorqueCommands({n: settings['max_' + n] for n in NAMES},
-                              int(round(settings['command_timeout'] * 1e9)))
-    recorder = McapRecorder(output, run_metadata(sim, settings, 'simulate', 0))
-    qos = qos_profile(depth=10)
-    for topic, msgtype in STATE_TOPICS.items():
-        recorder.add_topic('/' + topic, msgtype, qos)
-    recorder.add_topic('/' + FALLEN_TOPIC[0], FALLEN_TOPIC[1],
-                       qos_profile(depth=1, durability='transient_local'))
-    for name in NAMES:
-        recorder.add_topic('/' + name, COMMAND_TYPE, qos)
+    loop = SimulationLoop(sim, settings, events=events)
+    recorder = RunRecorder(output, sim, settings, 'simulate', 0,
+                           topics.recorded(settings, headless=True), lambda name: '/' + name)
 
-    clock = StepClock(rate_hz)
+    recorded_at = [None]
 
-    def record_state():
-        snap = Snapshot(sim, clock.at(sim.steps))
+    def record_state():   # once per clock: a fall may end a run at a publication tick
+        if recorded_at[0] == loop.clock_ns:
+            return
+        recorded_at[0] = loop.clock_ns
+        snap = Snapshot(sim, loop.clock_ns)
         for topic, msg in messages.update(snap).items():
-            recorder.write('/' + topic, serialize_message(msg), snap.clock_ns)
+            recorder.write_message(topic, msg, snap.clock_ns)
 
-    def record_command(name, value, clock_ns):
-        recorder.write('/' + name, serialize_message(COMMAND_MESSAGE(data=value)), clock_ns)
+    def record_end(*_):
+        record_state()
+        recorder.write_message('fallen', Bool(data=True), loop.clock_ns)
 
-    def fallen():
-        return abs(sim.q[3]) > fall_angle
-
-    total = int(round(duration * rate_hz))
-    fall_angle = settings['fall_angle']
-    fell_at = None
-    next_event = 0
+    loop.on_publish = record_state
+    loop.on_command = lambda name, value, clock_ns: recorder.write_message(
+        name, Float64(data=value), clock_ns)
+    loop.on_fall = loop.on_diverge = record_end
+    total = int(round(duration * loop.rate_hz))
     shown = -1
     try:
-        recorder.write('/fallen', serialize_message(FALLEN_MESSAGE(data=False)), 0)
+        recorder.write_message('fallen', Bool(data=False), 0)
         record_state()
-        while sim.steps < total:
-            # Step to the next publication (commands may split it), or to a fall.
-            publication = min(total, (sim.steps // ratio + 1) * ratio)
-            try:
-                next_event = step_with_commands(sim, clock, commands, events, next_event,
-                                                publication, record_command, fallen)
-            except IntegrationError:
-                fell_at = sim.time
-                break
-            if sim.steps % ratio == 0:
-                record_state()
-            if fallen():
-                fell_at = sim.time
-                break
+        while sim.steps < total and loop.running:
+            loop.tick(min(total - sim.steps, loop.ticks_to_publication()))
             if progress:
                 shown = _progress(sim.steps / total, shown)
-        if fell_at is not None:
-            record_state()
-            recorder.write('/fallen', serialize_message(FALLEN_MESSAGE(data=True)),
-                           clock.at(sim.steps))
     finally:
         recorder.close()
         if progress:
             print(file=sys.stderr)
+    fell = loop.fallen or loop.diverged
     return {'output': str(output), 'duration_s': sim.time, 'steps': sim.steps,
-            'fell': fell_at is not None, 'fall_time_s': fell_at,
-            'messages': int(np.sum(list(recorder.message_counts.values())))}
+            'fell': fell, 'fall_time_s': sim.time if fell else None,
+            'messages': recorder.message_count()}
 
 
 def _progress(fraction, shown):

@@ -2,37 +2,48 @@
 
 Shared by the node (which publishes them) and ``bicycle_sim simulate --output`` (which records
 them without a ROS graph), so both produce the same topics and contents.  Needs the ROS message
-packages, not an rclpy node.  Frame conversions come from :mod:`bicycle_sim.ros_conventions`.
+packages, not an rclpy node.  Frame conversions come from
+:mod:`bicycle_sim.interface.conventions`, topic names, types and QoS from
+:mod:`bicycle_sim.interface.topics`.
 """
 
+import importlib
+
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from std_msgs.msg import Bool, Float64
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
 from visualization_msgs.msg import Marker, MarkerArray
 
+from bicycle_sim.errors import RecordingError
 from bicycle_sim.interface import conventions as rc
-
-#: Published topics (relative names) with their message types, in publication order.
-STATE_TOPICS = {
-    'joint_states': 'sensor_msgs/msg/JointState',
-    'state': 'sensor_msgs/msg/JointState',
-    'pose': 'geometry_msgs/msg/PoseStamped',
-    'odom': 'nav_msgs/msg/Odometry',
-    'markers': 'visualization_msgs/msg/MarkerArray',
-}
-FALLEN_TOPIC = ('fallen', 'std_msgs/msg/Bool')
-#: Subscribed torque command topics (relative names), std_msgs/msg/Float64.
-COMMAND_TYPE = 'std_msgs/msg/Float64'
-COMMAND_MESSAGE = Float64
-FALLEN_MESSAGE = Bool
+from bicycle_sim.interface.topics import STATE_TOPICS
+from bicycle_sim.loop.clock import stamp_from_ns
 
 
 def stamp(clock_ns):
     """builtin_interfaces/Time of a clock in integer nanoseconds."""
-    return Time(sec=clock_ns // 1_000_000_000, nanosec=clock_ns % 1_000_000_000)
+    sec, nanosec = stamp_from_ns(clock_ns)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def message_class(msgtype):
+    """The Python class of a ROS message type name ('pkg/msg/Type')."""
+    try:
+        pkg, kind, name = msgtype.split('/')
+        return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
+    except (ValueError, ImportError, AttributeError):
+        raise RecordingError(f'message type {msgtype} is not installed') from None
+
+
+def qos_profile(qos):
+    """The rclpy QoSProfile of a :class:`bicycle_sim.interface.topics.Qos`."""
+    return QoSProfile(depth=qos.depth,
+                      reliability=ReliabilityPolicy[qos.reliability.upper()],
+                      durability=DurabilityPolicy[qos.durability.upper()],
+                      history=HistoryPolicy[qos.history.upper()])
 
 
 class Snapshot:
@@ -142,8 +153,7 @@ class BicycleMessages:
         for index, body in enumerate(('rear_frame', 'front_frame', 'rear_wheel', 'front_wheel')):
             _set_pose(markers[7 + index].pose, rc.position_to_ros(bodies[body][0]), None)
         self.clock.clock = t
-        return {'joint_states': joints, 'state': state, 'pose': self.pose, 'odom': odom,
-                'markers': self.markers}
+        return dict(zip(STATE_TOPICS, (joints, state, self.pose, odom, self.markers)))
 
 
 def _set_pose(pose, position, quaternion):

@@ -1,0 +1,159 @@
+"""``bicycle_sim simulate``: a headless run, summarised, or recorded with ``--output``.
+
+Without ``--output`` the run is summarised (:func:`simulate_summary`); with it the node's
+topics are recorded to an MCAP file (:func:`bicycle_sim.ros.headless.simulate_to_mcap`, which
+needs the ROS message packages).  Both step the bicycle through
+:class:`bicycle_sim.loop.simulation.SimulationLoop`, as the node does.
+"""
+
+import math
+import sys
+import time
+
+from bicycle_sim.cli.common import add_bicycle_argument, finite_float, positive_float
+
+#: Sampling period [s] of the summary's maxima and residuals.
+SAMPLE_PERIOD = 0.01
+
+
+def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_rate=0.5,
+                     roll=0.0, steer=0.0, steer_rate=0.0, fall_angle=math.pi / 4):
+    """Run a torque-free headless simulation; return a dict summarising it.
+
+    The run ends early when |roll| exceeds fall_angle [rad] (a fall) or the model cannot be
+    evaluated any more.  parameters: a bicycle file, a mapping or None (the benchmark).
+
+    Initial conditions in the model's (Moore) signs.
+    Keys: duration_s, steps, wall_s, real_time_factor, backend, final (state by name),
+    max_abs_roll_rad, max_abs_steer_rad, distance_m, energy_relative_change,
+    max_holonomic_residual_m, max_nonholonomic_residual_m_s, fell, fall_time_s.
+    """
+    from bicycle_sim.dynamics.simulator import Simulator
+    from bicycle_sim.interface import settings as st
+    from bicycle_sim.loop.clock import rate_of_step
+    from bicycle_sim.loop.simulation import SimulationLoop
+
+    sim = Simulator(parameters, dt=dt)
+    sim.reset(speed=speed, roll_rate=roll_rate, roll=roll, steer=steer, steer_rate=steer_rate)
+    rate = rate_of_step(dt)
+    sample = max(1, int(round(SAMPLE_PERIOD / dt)))
+    settings = dict(st.defaults(), rate_hz=rate, publish_rate_hz=rate / sample,
+                    fall_angle=fall_angle)
+    loop = SimulationLoop(sim, settings, reset=False)
+    n_total = int(round(duration / dt))
+    e0 = sim.energy()
+    stats = {'roll': 0.0, 'steer': 0.0, 'hol': 0.0, 'nh': 0.0, 'distance': 0.0,
+             'last': (sim.q[0], sim.q[1])}
+
+    def on_sample(*_):
+        q = sim.q
+        stats['roll'] = max(stats['roll'], abs(q[3]))
+        stats['steer'] = max(stats['steer'], abs(q[6]))
+        stats['distance'] += math.hypot(q[0] - stats['last'][0], q[1] - stats['last'][1])
+        stats['last'] = (q[0], q[1])
+        hol, nh = sim.constraint_residuals()
+        stats['hol'], stats['nh'] = max(stats['hol'], hol), max(stats['nh'], nh)
+
+    loop.on_publish = loop.on_fall = on_sample
+    start = time.perf_counter()
+    while sim.steps < n_total and loop.running:
+        loop.tick(min(n_total - sim.steps, loop.ticks_to_publication()))
+    wall = time.perf_counter() - start
+    fell = loop.fallen or loop.diverged
+    return {
+        'duration_s': sim.time,
+        'steps': sim.steps,
+        'wall_s': wall,
+        'real_time_factor': sim.time / wall if wall > 0 else math.inf,
+        'backend': sim.backend,
+        'final': sim.state,
+        'max_abs_roll_rad': stats['roll'],
+        'max_abs_steer_rad': stats['steer'],
+        'distance_m': stats['distance'],
+        'energy_relative_change': (sim.energy() - e0) / abs(e0),
+        'max_holonomic_residual_m': stats['hol'],
+        'max_nonholonomic_residual_m_s': stats['nh'],
+        'fell': fell,
+        'fall_time_s': sim.time if fell else None,
+    }
+
+
+def format_summary(s):
+    """Human-readable text of a :func:`simulate_summary` result."""
+    f = s['final']
+    lines = [
+        f"simulated {s['duration_s']:.3f} s in {s['steps']} steps ({s['backend']} model), "
+        f"wall time {s['wall_s']:.3f} s, {s['real_time_factor']:.0f}x real time",
+        f"final: x = {f['x']:.4f} m, y = {f['y']:.4f} m, yaw = {f['yaw']:.5f} rad, "
+        f"roll = {f['roll']:.3e} rad, steer = {f['steer']:.3e} rad, "
+        f"speed = {math.hypot(f['x_rate'], f['y_rate']):.4f} m/s",
+        f"distance travelled {s['distance_m']:.4f} m; max |roll| {s['max_abs_roll_rad']:.5f} "
+        f"rad, max |steer| {s['max_abs_steer_rad']:.5f} rad",
+        f"energy change {s['energy_relative_change']:.2e} (relative); max constraint "
+        f"residuals: holonomic {s['max_holonomic_residual_m']:.1e} m, nonholonomic "
+        f"{s['max_nonholonomic_residual_m_s']:.1e} m/s",
+        f"fell: at t = {s['fall_time_s']:.3f} s" if s['fell'] else 'fell: no',
+    ]
+    return '\n'.join(lines)
+
+
+def add_parser(subparsers):
+    """Register the verb."""
+    sim = subparsers.add_parser('simulate', help='headless simulation (no ROS graph); initial '
+                                'conditions in REP-103 signs, as the node parameters')
+    sim.add_argument('--duration', type=positive_float, default=10.0, help='[s] (10)')
+    sim.add_argument('--dt', type=positive_float, default=0.001, help='step [s] (0.001)')
+    add_bicycle_argument(sim)
+    sim.add_argument('--speed', type=finite_float, default=4.6, help='[m/s] (4.6)')
+    sim.add_argument('--roll-rate', type=finite_float, default=0.5, help='[rad/s] (0.5)')
+    sim.add_argument('--roll', type=finite_float, default=0.0, help='[rad], + right (0)')
+    sim.add_argument('--steer', type=finite_float, default=0.0, help='[rad], + left (0)')
+    sim.add_argument('--steer-rate', type=finite_float, default=0.0, help='[rad/s] (0)')
+    sim.add_argument('--fall-angle', type=positive_float, default=math.pi / 4,
+                     help='|roll| beyond this ends the run as a fall [rad] (pi/4)')
+    sim.add_argument('--output', metavar='RUN.mcap',
+                     help="record the node's topics to this MCAP file")
+    sim.add_argument('--torques', metavar='FILE.csv', help='torque commands: columns time [s], '
+                     'roll_torque, rear_wheel_torque, steer_torque [N m, REP-103 signs]')
+    sim.add_argument('--publish-rate', type=positive_float, default=100.0,
+                     help='with --output: rate [Hz] of the recorded state topics (100)')
+    sim.add_argument('--quiet', action='store_true', help='no progress bar')
+    sim.set_defaults(func=run)
+    return sim
+
+
+def run(args):
+    """Simulate; print the summary or what was recorded."""
+    from bicycle_sim.interface import conventions as rc
+    if args.output:
+        return _record(args)
+    if args.torques:
+        raise ValueError('--torques needs --output (torques are applied to recorded runs)')
+    ic = rc.initial_conditions_to_moore(args.speed, args.roll, args.steer, args.roll_rate,
+                                        args.steer_rate, 0.0, 0.0, 0.0)
+    summary = simulate_summary(duration=args.duration, dt=args.dt, parameters=args.bicycle,
+                               speed=ic['speed'], roll_rate=ic['roll_rate'], roll=ic['roll'],
+                               steer=ic['steer'], steer_rate=ic['steer_rate'],
+                               fall_angle=args.fall_angle)
+    print(format_summary(summary))
+    return 0
+
+
+def _record(args):
+    from bicycle_sim.ros import headless   # the ROS message packages, not a node
+    rate_hz = 1.0 / args.dt
+    if abs(rate_hz - round(rate_hz)) > 1e-9 * rate_hz:
+        raise ValueError(f'--dt must be 1/N s for a whole number N with --output, '
+                         f'got {args.dt!r}')
+    overrides = {'rate_hz': int(round(rate_hz)), 'initial_speed': args.speed,
+                 'initial_roll_rate': args.roll_rate, 'initial_roll': args.roll,
+                 'initial_steer': args.steer, 'initial_steer_rate': args.steer_rate,
+                 'fall_angle': args.fall_angle, 'publish_rate_hz': args.publish_rate}
+    if args.bicycle:
+        overrides['bicycle'] = args.bicycle
+    result = headless.simulate_to_mcap(args.output, args.duration, overrides, args.torques,
+                                       progress=sys.stderr.isatty() and not args.quiet)
+    fell = f', fell at {result["fall_time_s"]:.3f} s' if result['fell'] else ''
+    print(f"wrote {result['output']}: {result['duration_s']:.3f} s simulated, "
+          f"{result['messages']} messages{fell}")
+    return 0

@@ -1,0 +1,97 @@
+"""The one topic table of the simulator: name, message type, QoS, recorded, latched (ROS-free).
+
+The node creates its publishers and subscriptions from :data:`TOPICS`; the recorder, the
+headless run, ``play`` and the run reader take names, types and QoS from here too, so a topic
+is spelled in one place.  Names are relative (resolved in the node's namespace) except
+``/clock`` and ``/diagnostics``, which are global as ROS tools expect.  QoS are rosbag2's
+words (``reliable``/``best_effort``, ``volatile``/``transient_local``, ``keep_last``).
+"""
+
+from typing import NamedTuple, Optional
+
+
+class Qos(NamedTuple):
+    """A QoS profile in rosbag2's words (``offered_qos_profiles``)."""
+
+    depth: int = 10
+    reliability: str = 'reliable'
+    durability: str = 'volatile'
+    history: str = 'keep_last'
+
+
+DEFAULT_QOS = Qos()
+#: Reliable, transient local, depth 1: a late subscriber gets the last message ("latched").
+LATCHED_QOS = Qos(depth=1, durability='transient_local')
+
+
+class TopicSpec(NamedTuple):
+    """One topic of the node's interface."""
+
+    name: str                 # relative, or global when it starts with '/'
+    type: str                 # ROS message type, 'pkg/msg/Type'
+    direction: str            # 'published' or 'subscribed'
+    description: str
+    qos: Qos = DEFAULT_QOS
+    recorded: bool = True     # written to the node's recording (record:=...)
+    headless: bool = True     # also written by ``bicycle_sim simulate --output``
+    when: Optional[str] = None  # the boolean setting that enables the topic, if any
+
+    @property
+    def latched(self):
+        """True when a late subscriber receives the last message (transient local)."""
+        return self.qos.durability == 'transient_local'
+
+
+#: The state topics, published together every ``rate_hz / publish_rate_hz`` steps, in order.
+STATE_TOPICS = ('joint_states', 'state', 'pose', 'odom', 'markers')
+#: The torque command topics (std_msgs/msg/Float64, N m, REP-103 signs), in the order of
+#: :data:`bicycle_sim.loop.commands.NAMES`.
+COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
+COMMAND_TYPE = 'std_msgs/msg/Float64'
+
+TOPICS = (
+    TopicSpec('joint_states', 'sensor_msgs/msg/JointState', 'published',
+              'rear_wheel_joint, steer_joint, front_wheel_joint: position, velocity, effort'),
+    TopicSpec('state', 'sensor_msgs/msg/JointState', 'published',
+              'the eight coordinates by name with their rates and applied torques'),
+    TopicSpec('pose', 'geometry_msgs/msg/PoseStamped', 'published',
+              'base_link (rear frame at the rear contact point) in odom'),
+    TopicSpec('odom', 'nav_msgs/msg/Odometry', 'published',
+              'base_link in odom with the twist in base_link'),
+    TopicSpec('markers', 'visualization_msgs/msg/MarkerArray', 'published',
+              'wheels, spokes, frame members and mass centres in odom'),
+    TopicSpec('fallen', 'std_msgs/msg/Bool', 'published',
+              'true after a fall, false after a reset', qos=LATCHED_QOS),
+    TopicSpec('/clock', 'rosgraph_msgs/msg/Clock', 'published',
+              'the simulation time at publish_rate_hz', headless=False, when='publish_clock'),
+    TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'published',
+              'loop statistics at 1 Hz wall clock', headless=False),
+) + tuple(
+    TopicSpec(name, COMMAND_TYPE, 'subscribed', f'{name} command [N m], REP-103 signs')
+    for name in COMMAND_TOPICS)
+
+BY_NAME = {spec.name: spec for spec in TOPICS}
+
+
+def topic(name):
+    """The :class:`TopicSpec` of a topic name as in :data:`TOPICS`."""
+    try:
+        return BY_NAME[name]
+    except KeyError:
+        raise KeyError(f'no topic {name!r}; the topics are {", ".join(BY_NAME)}') from None
+
+
+def enabled(settings, headless=False):
+    """The topics a run with these settings has, in table order.
+
+    ``settings`` maps setting names to values (the ``when`` switches); ``headless`` selects
+    the topics of ``bicycle_sim simulate --output`` (no real-time loop, no /clock).
+    """
+    return tuple(spec for spec in TOPICS
+                 if (spec.when is None or settings.get(spec.when))
+                 and (spec.headless or not headless))
+
+
+def recorded(settings, headless=False):
+    """The topics a recording of a run with these settings holds, in table order."""
+    return tuple(spec for spec in enabled(settings, headless) if spec.recorded)
