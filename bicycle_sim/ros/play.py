@@ -1,36 +1,42 @@
 """``bicycle_sim play``: republish a recording with its timing, for machines without rosbag2.
 
 Messages are published as the recorded CDR bytes (no decoding) on their recorded topics and
-types, with the offered QoS of the recording (reliability, durability, depth), spaced by their
+types, with the offered QoS of the recording (reliability, durability, depth; what a file of another
+tool does not say comes from the topic table, :mod:`bicycle_sim.interface.topics`), spaced by their
 recorded log times divided by ``rate``.  With ``--clock``, /clock carries the recorded time
 (every message's log time, and at least every 10 ms of recorded time), so nodes with
 use_sim_time follow the recording.  ``--loop`` starts over at the end.
 """
 
-import importlib
 import threading
 import time
 
 from bicycle_sim import recording
+from bicycle_sim.interface.topics import DEFAULT_QOS, TOPICS
+from bicycle_sim.loop.clock import s_from_ns
 
 CLOCK_PERIOD_NS = 10_000_000
 
 
-def message_class(msgtype):
-    """The Python class of a ROS message type name ('pkg/msg/Type')."""
-    pkg, kind, name = msgtype.split('/')
-    try:
-        return getattr(importlib.import_module(f'{pkg}.{kind}'), name)
-    except (ImportError, AttributeError):
-        raise recording.RecordingError(f'message type {msgtype} is not installed') from None
+def table_qos(topic):
+    """The topic table's QoS of a recorded topic (any namespace), else the default."""
+    for spec in TOPICS:
+        name = spec.name if spec.name.startswith('/') else '/' + spec.name
+        if topic == name or topic.endswith(name) and not spec.name.startswith('/'):
+            return spec.qos
+    return DEFAULT_QOS
 
 
-def qos_from_yaml(text):
-    """An rclpy QoSProfile from rosbag2's offered_qos_profiles YAML (first profile)."""
+def qos_from_yaml(text, default=DEFAULT_QOS):
+    """An rclpy QoSProfile from rosbag2's offered_qos_profiles YAML (first profile).
+
+    What the YAML does not say comes from ``default`` (a :class:`Qos`: the topic table's
+    profile of the topic, or the table's default).
+    """
     import yaml
     from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
     profiles = yaml.safe_load(text) if text else None
-    p = profiles[0] if profiles else {}
+    p = dict(default._asdict(), **(profiles[0] if profiles else {}))
 
     def policy(enum, value, default):
         if isinstance(value, int):
@@ -51,7 +57,7 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
     """
     from rosgraph_msgs.msg import Clock
 
-    from bicycle_sim.ros.messages import stamp
+    from bicycle_sim.ros.messages import message_class, stamp
 
     contents = recording.read_mcap(path, decode=False)
     wanted = set(topics) if topics else set(contents.topics)
@@ -63,9 +69,10 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
     messages = [m for m in contents.messages if m.topic in wanted and m.topic != '/clock']
     if not messages:
         raise recording.RecordingError(f'{path}: no messages to play')
-    publishers = {topic: node.create_publisher(message_class(contents.topics[topic]), topic,
-                                               qos_from_yaml(contents.qos.get(topic)))
-                  for topic in {m.topic for m in messages}}
+    publishers = {topic: node.create_publisher(
+        message_class(contents.topics[topic]), topic,
+        qos_from_yaml(contents.qos.get(topic), table_qos(topic)))
+        for topic in {m.topic for m in messages}}
     clock_pub = node.create_publisher(Clock, '/clock', 10) if clock else None
     stop = stop or threading.Event()
     if stop.wait(delay):
@@ -76,9 +83,9 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
         t0 = messages[0].log_time
         next_clock = t0
         for topic, _, log_time, _, data in messages:
-            due = start_wall + (log_time - t0) * 1e-9 / rate
+            due = start_wall + s_from_ns(log_time - t0) / rate
             while clock_pub is not None and next_clock < log_time and not stop.is_set():
-                _sleep_until(start_wall + (next_clock - t0) * 1e-9 / rate, stop)
+                _sleep_until(start_wall + s_from_ns(next_clock - t0) / rate, stop)
                 clock_pub.publish(Clock(clock=stamp(next_clock)))
                 next_clock += CLOCK_PERIOD_NS
             if _sleep_until(due, stop):
@@ -106,7 +113,7 @@ def main(argv=None):
     import argparse
     import sys
 
-    from bicycle_sim.cli import positive_float
+    from bicycle_sim.cli.common import positive_float
     parser = argparse.ArgumentParser(prog='bicycle_sim play', description=__doc__.splitlines()[0])
     parser.add_argument('path')
     parser.add_argument('--rate', type=positive_float, default=1.0,
