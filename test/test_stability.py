@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from bicycle_sim.dynamics import linearisation as linear
+from bicycle_sim.cli import eig
 from bicycle_sim.dynamics import stability
 from bicycle_sim.dynamics.parameters import BENCHMARK_PARAMETERS
 from reference_values import CAPSIZE_SPEED as CAPSIZE
@@ -21,7 +22,7 @@ from reference_values import TABLE2_EIGENVALUES, WEAVE_SPEED as WEAVE
 
 @pytest.fixture(scope='module')
 def benchmark():
-    return stability.analyse(None, np.arange(0.0, 10.0 + 1e-9, 0.1))
+    return stability.analyze(None, np.arange(0.0, 10.0 + 1e-9, 0.1))
 
 
 def test_benchmark_weave_and_capsize_speeds(benchmark):
@@ -62,7 +63,7 @@ def _reference_eigenvalues(values, speeds):
 def test_second_bicycle_against_bicycleparameters(browser):
     path, values = browser
     speeds = np.arange(0.0, 10.0 + 1e-9, 0.25)
-    result = stability.analyse(str(path), speeds)
+    result = stability.analyze(str(path), speeds)
     ours = np.array([[complex(*z) for z in row] for row in result['eigenvalues']])
     ref = _reference_eigenvalues(values, speeds)
     assert not np.allclose(ref, _reference_eigenvalues(
@@ -87,7 +88,7 @@ def _benchmark_values():
 
 def test_command_json_and_plot(tmp_path, capsys):
     png = tmp_path / 'eig.png'
-    assert stability.main(['--speeds', '0:10:0.5', '--json', '--plot', str(png)]) == 0
+    assert eig.main(['--speeds', '0:10:0.5', '--json', '--plot', str(png)]) == 0
     out = json.loads(capsys.readouterr().out)
     assert set(out) >= {'weave_speed', 'capsize_speed', 'speeds', 'eigenvalues', 'stable'}
     assert out['weave_speed'] == pytest.approx(WEAVE, abs=1e-6)
@@ -103,14 +104,14 @@ def test_command_json_and_plot(tmp_path, capsys):
 
 
 def test_command_text(capsys):
-    assert stability.main(['--speeds', '4:7:0.5']) == 0
+    assert eig.main(['--speeds', '4:7:0.5']) == 0
     out = capsys.readouterr().out
     assert 'weave speed 4.292383 m/s, capsize speed 6.024262 m/s' in out
     assert 'self-stable from 4.2924 to 6.0243 m/s' in out
 
 
 def test_speeds_outside_the_range_are_reported_as_not_found(capsys):
-    assert stability.main(['--speeds', '7:9:0.5', '--json']) == 0
+    assert eig.main(['--speeds', '7:9:0.5', '--json']) == 0
     out = json.loads(capsys.readouterr().out)
     assert out['weave_speed'] is None and out['capsize_speed'] is None
 
@@ -129,7 +130,7 @@ def test_speeds_outside_the_range_are_reported_as_not_found(capsys):
 ])
 def test_bad_arguments_give_one_line_errors(arguments, message, capsys):
     with pytest.raises(SystemExit) as exc:
-        stability.main(arguments)
+        eig.main(arguments)
     assert exc.value.code == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1].startswith('bicycle_sim eig: error: argument ') and message in err[-1]
@@ -138,18 +139,18 @@ def test_bad_arguments_give_one_line_errors(arguments, message, capsys):
 def test_bad_parameter_file(tmp_path, capsys):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('parameterisation: benchmark\nparameters: {w: 1.0}\n')
-    assert stability.main(['--parameters', str(bad), '--speeds', '0:1:0.5']) == 2
+    assert eig.main(['--parameters', str(bad), '--speeds', '0:1:0.5']) == 2
     err = capsys.readouterr().err
     assert err.startswith('bicycle_sim eig: error: ') and 'bad.yaml' in err
-    assert stability.main(['--parameters', str(tmp_path / 'none.yaml')]) == 2
+    assert eig.main(['--parameters', str(tmp_path / 'none.yaml')]) == 2
     assert 'none.yaml' in capsys.readouterr().err
 
 
 def test_eig_registers_on_a_subparsers_object():
     import argparse
     parser = argparse.ArgumentParser(prog='bicycle_sim')
-    stability.add_eig_parser(parser.add_subparsers(dest='command'))
+    eig.add_parser(parser.add_subparsers(dest='command'))
     args = parser.parse_args(['eig', '--speeds', '1:2:0.5', '--json'])
-    assert args.func is stability.run_eig and args.json and args.plot is None
+    assert args.func is eig.run and args.json and args.plot is None
     np.testing.assert_allclose(args.speeds, [1.0, 1.5, 2.0])
     assert math.isclose(parser.parse_args(['eig']).speeds[-1], 10.0)

@@ -1,18 +1,21 @@
 """Balance and speed control of the Carvallo-Whipple bicycle (ROS-free).
 
-Everything here is in the model's (Moore's) signs (:mod:`bicycle_sim.names`): roll positive
-leaning right, steer positive to the right, ``steer_torque`` T7 positive steering right,
-``rear_wheel_torque`` T6 positive *braking*.  The ROS node
-(:mod:`bicycle_sim.controller_node`) converts with :mod:`bicycle_sim.ros_conventions`.
+This module designs the gains; the control law that uses them is
+:mod:`bicycle_sim.control.law` and the closed-loop simulation
+:mod:`bicycle_sim.control.closed_loop`.  Everything here is in the model's (Moore's) signs
+(:mod:`bicycle_sim.dynamics.names`): roll positive leaning right, steer positive to the right,
+``steer_torque`` T7 positive steering right, ``rear_wheel_torque`` T6 positive *braking*.  The
+ROS node (:mod:`bicycle_sim.ros.controller_node`) converts with
+:mod:`bicycle_sim.interface.conventions`.
 
 Steer: gain-scheduled LQR
     At each scheduled forward speed v the upright roll-steer dynamics are the model's own
     exact linearisation (:func:`linear_model`): ``x' = A(v) x + B u`` with the state
     ``x = (roll [rad], steer [rad], roll_rate [rad/s], steer_rate [rad/s])`` and the inputs
     ``u = (roll_torque, steer_torque)`` [N m].  A comes from the complex-step Jacobian of the
-    nonlinear model (:func:`bicycle_sim.linear.jacobian`); B from two evaluations of the
-    accelerations, which are affine in the torques, so the difference with a unit torque is
-    exact to rounding.  The steer column of B gives the continuous-time LQR gain
+    nonlinear model (:func:`bicycle_sim.dynamics.linearisation.jacobian`); B from two
+    evaluations of the accelerations, which are affine in the torques, so the difference with a
+    unit torque is exact to rounding.  The steer column of B gives the continuous-time LQR gain
     ``K(v)`` (1x4) minimising ``integral(x' Q x + R T7^2)`` with Bryson's weights
     (:class:`BrysonWeights`: Q = diag(1/roll_max^2, ...), R = 1/steer_torque_max^2).  Between
     scheduled speeds the four gains are interpolated linearly in the *measured* forward speed
@@ -27,8 +30,8 @@ Speed: PI on the rear wheel torque
     growing while the torque is saturated in the direction of the error (anti-windup).
 
 The state read by the controller (a ``state`` dict or the node's message) must carry roll,
-steer, their rates and the contact velocity; :func:`forward_speed` projects the rear contact
-velocity on the heading.
+steer, their rates and the contact velocity; :func:`bicycle_sim.control.law.forward_speed`
+projects the rear contact velocity on the heading.
 """
 
 import math
@@ -36,17 +39,16 @@ from typing import NamedTuple
 
 import numpy as np
 
+from bicycle_sim.dynamics.names import PITCH_RATE, REAR_WHEEL_RATE
+
 __all__ = [
-    'BalanceController', 'BrysonWeights', 'DEFAULT_SCHEDULE_SPEEDS', 'DEFAULT_WEIGHTS',
-    'GainSchedule', 'SpeedLoopGains', 'closed_loop_matrix', 'controller_for', 'design_schedule',
-    'design_speed_loop', 'forward_speed', 'linear_model', 'lqr', 'simulate_closed_loop',
-    'speed_input_gain',
+    'BrysonWeights', 'DEFAULT_SCHEDULE_SPEEDS', 'DEFAULT_WEIGHTS', 'GainSchedule',
+    'SpeedLoopGains', 'closed_loop_matrix', 'design_schedule', 'design_speed_loop',
+    'linear_model', 'lqr', 'speed_input_gain',
 ]
 
 #: Scheduled design speeds [m/s]: 0.5 to 12 in steps of 0.25.
 DEFAULT_SCHEDULE_SPEEDS = tuple(0.5 + 0.25 * i for i in range(47))
-#: Index of (roll, steer, roll_rate, steer_rate) in Moore's q (roll, steer) and u (rates).
-_ROLL, _STEER = 3, 6
 
 
 class BrysonWeights(NamedTuple):
@@ -87,18 +89,12 @@ def linear_model(sim, speed):
 
     State (roll, steer, roll_rate, steer_rate), inputs (roll_torque T4, steer_torque T7), Moore
     signs (the order and signs of Meijaard et al. 2007).  ``sim`` is a
-    :class:`bicycle_sim.Simulator`; its state is reset (upright at ``speed``).
+    :class:`bicycle_sim.Simulator` (:meth:`~bicycle_sim.Simulator.linear_model` computes the
+    matrices); its state is reset (upright at ``speed``).
     """
-    from bicycle_sim.dynamics import linearisation as linear
     speed = _check_speed(speed)
-    A = linear.jacobian(sim._complex_backend(), sim.parameters['rr'], speed)
+    A, B = sim.linear_model(speed)
     sim.reset(speed=speed)
-    a0 = sim.accelerations()
-    B = np.zeros((4, 2))
-    for column, torque in enumerate(('roll_torque', 'steer_torque')):
-        a1 = sim.accelerations(**{torque: 1.0})
-        B[2, column] = a1[_ROLL] - a0[_ROLL]
-        B[3, column] = a1[_STEER] - a0[_STEER]
     return A, B
 
 
@@ -112,7 +108,8 @@ def speed_input_gain(sim, speed=5.0):
     rr = sim.parameters['rr']
     a0 = sim.accelerations()
     a1 = sim.accelerations(rear_wheel_torque=1.0)
-    return float(-rr * ((a1[4] + a1[5]) - (a0[4] + a0[5])))
+    return float(-rr * ((a1[PITCH_RATE] + a1[REAR_WHEEL_RATE])
+                        - (a0[PITCH_RATE] + a0[REAR_WHEEL_RATE])))
 
 
 def lqr(A, B, Q, R):
@@ -216,171 +213,3 @@ def design_speed_loop(input_gain, bandwidth=1.0):
     if not (math.isfinite(bandwidth) and bandwidth > 0):
         raise ValueError(f'speed bandwidth must be finite and > 0, got {bandwidth!r}')
     return SpeedLoopGains(kp=2.0 * bandwidth / b, ki=bandwidth ** 2 / b)
-
-
-def forward_speed(x_rate, y_rate, yaw):
-    """Forward speed [m/s] of the rear contact point: its velocity along the heading.
-
-    The same formula holds in Moore's and in ROS signs (y and yaw both change sign).
-    """
-    return x_rate * math.cos(yaw) + y_rate * math.sin(yaw)
-
-
-def _positive(name, value, allow_zero=False):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a number, got {value!r}') from None
-    if not math.isfinite(value) or value < 0 or (value == 0 and not allow_zero):
-        raise ValueError(f'{name} must be finite and {">=" if allow_zero else ">"} 0, '
-                         f'got {value!r}')
-    return value
-
-
-class BalanceController:
-    """The control law: scheduled LQR on the steer torque, PI on the rear wheel torque.
-
-    Parameters
-    ----------
-    schedule : GainSchedule
-    speed_gains : SpeedLoopGains
-    target_speed : float
-        [m/s], forward.
-    max_steer_torque, max_rear_wheel_torque : float
-        Limits [N m] (> 0) on the magnitude of the outputs.
-
-    :meth:`update` takes the measured state in Moore signs and returns Moore torques.
-    Attributes ``target_speed``, ``max_steer_torque`` and ``max_rear_wheel_torque`` may be
-    changed between updates (through :meth:`configure`, which validates them).
-    """
-
-    def __init__(self, schedule, speed_gains, target_speed, max_steer_torque=15.0,
-                 max_rear_wheel_torque=30.0):
-        self.schedule = schedule
-        self.speed_gains = speed_gains
-        self.target_speed = 0.0
-        self.max_steer_torque = self.max_rear_wheel_torque = 1.0
-        self.configure(target_speed=target_speed, max_steer_torque=max_steer_torque,
-                       max_rear_wheel_torque=max_rear_wheel_torque)
-        self.reset()
-
-    def configure(self, target_speed=None, max_steer_torque=None, max_rear_wheel_torque=None):
-        """Change settings (None keeps one); ValueError naming a bad value changes nothing."""
-        values = {}
-        if target_speed is not None:
-            values['target_speed'] = _positive('target_speed', target_speed, allow_zero=True)
-        if max_steer_torque is not None:
-            values['max_steer_torque'] = _positive('max_steer_torque', max_steer_torque)
-        if max_rear_wheel_torque is not None:
-            values['max_rear_wheel_torque'] = _positive('max_rear_wheel_torque',
-                                                        max_rear_wheel_torque)
-        for name, value in values.items():
-            setattr(self, name, value)
-
-    def reset(self):
-        """Clear the speed loop's integral."""
-        self.speed_integral = 0.0      # [m]
-        self.saturated = (False, False)   # (steer, rear wheel) at the last update
-
-    def update(self, roll, steer, roll_rate, steer_rate, speed, dt):
-        """Return (steer_torque T7, rear_wheel_torque T6) [N m, Moore signs].
-
-        Angles [rad] and rates [rad/s] in Moore signs, ``speed`` the forward speed [m/s],
-        ``dt`` [s] the time since the previous update (the speed integral advances by
-        ``dt * error``; 0 or less: no advance).
-        """
-        x = np.array([roll, steer, roll_rate, steer_rate], dtype=float)
-        steer_torque = -float(self.schedule.gain(speed) @ x)
-        limit = self.max_steer_torque
-        steer_saturated = abs(steer_torque) > limit
-        if steer_saturated:
-            steer_torque = math.copysign(limit, steer_torque)
-
-        kp, ki = self.speed_gains
-        error = self.target_speed - speed
-        limit = self.max_rear_wheel_torque
-        drive = kp * error + ki * self.speed_integral
-        # Anti-windup: integrate unless that pushes a saturated output further out.
-        if dt > 0 and not (abs(drive) >= limit and error * drive > 0):
-            self.speed_integral += error * dt
-            # ...and never beyond what the torque limit can use.
-            bound = limit / ki if ki > 0 else math.inf
-            self.speed_integral = min(max(self.speed_integral, -bound), bound)
-            drive = kp * error + ki * self.speed_integral
-        drive_saturated = abs(drive) > limit
-        if drive_saturated:
-            drive = math.copysign(limit, drive)
-        self.saturated = (steer_saturated, drive_saturated)
-        return steer_torque, -drive
-
-
-def controller_for(parameters=None, target_speed=5.0, weights=DEFAULT_WEIGHTS,
-                   speeds=DEFAULT_SCHEDULE_SPEEDS, speed_bandwidth=1.0, max_steer_torque=15.0,
-                   max_rear_wheel_torque=30.0, sim=None):
-    """Design and return a :class:`BalanceController` for a bicycle (None: the benchmark)."""
-    from bicycle_sim.dynamics.simulator import Simulator
-    if sim is None:
-        sim = Simulator(parameters)
-    schedule = design_schedule(speeds=speeds, weights=weights, sim=sim)
-    gains = design_speed_loop(speed_input_gain(sim, speed=float(np.median(schedule.speeds))),
-                              speed_bandwidth)
-    sim.reset()
-    return BalanceController(schedule, gains, target_speed, max_steer_torque,
-                             max_rear_wheel_torque)
-
-
-def simulate_closed_loop(sim, controller, duration, control_period=0.01, delay=0,
-                         fall_angle=math.pi / 4):
-    """Run ``controller`` on ``sim`` from its current state for ``duration`` [s].
-
-    The controller samples the state every ``control_period`` [s] (a multiple of ``sim.dt``)
-    and its torques are held (zero-order hold) and applied ``delay`` >= 0 simulator steps
-    after the sample (before that the previous torques act), as a transport delay over DDS
-    would.  Stops early at |roll| > ``fall_angle`` [rad] or an
-    :class:`bicycle_sim.IntegrationError`.
-
-    Returns a dict of arrays sampled at the control instants: ``time`` [s], ``roll``,
-    ``steer`` [rad], ``speed`` [m/s], ``steer_torque``, ``rear_wheel_torque`` [N m] (as
-    computed, before the delay); and ``fell`` (bool), ``fall_time`` (s or None).
-    """
-    from bicycle_sim.errors import IntegrationError
-    n = int(round(control_period / sim.dt))
-    if n < 1 or abs(n * sim.dt - control_period) > 1e-9 * control_period:
-        raise ValueError(f'control_period must be a multiple of dt = {sim.dt}, got '
-                         f'{control_period!r}')
-    if isinstance(delay, bool) or int(delay) != delay or delay < 0:
-        raise ValueError(f'delay must be an integer number of steps >= 0, got {delay!r}')
-    # A command computed at sample k acts from step k n + delay: in period k, steps [0, r)
-    # still hold command k - m - 1 and steps [r, n) command k - m.
-    m, r = divmod(int(delay), n)
-    periods = int(round(duration / control_period))
-    log = {key: [] for key in ('time', 'roll', 'steer', 'speed', 'steer_torque',
-                               'rear_wheel_torque')}
-    commands = []
-
-    def command(index):
-        return commands[index] if index >= 0 else (0.0, 0.0)
-
-    fall_time = None
-    for k in range(periods):
-        q, u = sim.q, sim.u
-        speed = forward_speed(u[0], u[1], q[2])
-        t7, t6 = controller.update(q[_ROLL], q[_STEER], u[_ROLL], u[_STEER], speed,
-                                   control_period if k else 0.0)
-        commands.append((t7, t6))
-        for key, value in zip(log, (sim.time, q[_ROLL], q[_STEER], speed, t7, t6)):
-            log[key].append(value)
-        try:
-            for steps, (s7, s6) in ((r, command(k - m - 1)), (n - r, command(k - m))):
-                if steps:
-                    sim.step(steps, steer_torque=s7, rear_wheel_torque=s6)
-        except IntegrationError:
-            fall_time = sim.time
-            break
-        if abs(sim.q[_ROLL]) > fall_angle:
-            fall_time = sim.time
-            break
-    result = {key: np.array(values) for key, values in log.items()}
-    result['fell'] = fall_time is not None
-    result['fall_time'] = fall_time
-    return result

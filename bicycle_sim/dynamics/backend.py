@@ -7,7 +7,7 @@ Two backends implement one algorithm (documented in ``runtime.c``):
   compiler is available, and, with complex numbers, the complex-step linearisation.
 
 Both work on the integrated state ``y`` = q1, q2, q3, q4, q6, q7, q8, u4, u6, u7 (see
-:mod:`bicycle_sim.names`) and a pitch ``q5`` kept as the Newton warm start.
+:mod:`bicycle_sim.dynamics.names`) and a pitch ``q5`` kept as the Newton warm start.
 """
 
 import cmath
@@ -19,11 +19,11 @@ import warnings
 import numpy as np
 
 from bicycle_sim.dynamics import codegen
+# Index in q/u (0-based) of each entry of the integrated state y, and of the pitch.
+from bicycle_sim.dynamics.names import DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS, PITCH, Y_COORDINATES
 
-#: Index in q/u (0-based) of each entry of the integrated state y.
-Y_COORDINATES = (0, 1, 2, 3, 5, 6, 7)
-INDEPENDENT_SPEEDS = (3, 5, 6)
-DEPENDENT_SPEEDS = (0, 1, 2, 4, 7)
+#: y[:_NYQ] are the coordinates Y_COORDINATES of q, y[_NYQ:] the speeds INDEPENDENT_SPEEDS of u.
+_NYQ = len(Y_COORDINATES)
 NEWTON_MAX_ITER = 50
 NEWTON_STEP_TOL = 1e-10
 
@@ -108,7 +108,6 @@ class CompiledBackend:
                               R.ctypes.data)
         return P, R
 
-
     def repeat(self, what, y, T, n):
         """Benchmark helper: evaluate n times the expressions (0) or the derivative (1)."""
         return self._lib.bs_repeat(what, self._p.ctypes.data, y.ctypes.data, T.ctypes.data, n)
@@ -147,13 +146,13 @@ class NumpyBackend:
             if not (np.isfinite(f) and np.isfinite(df)) or df == 0:
                 return 1
             step = f / df
-            q[4] -= step
+            q[PITCH] -= step
             if abs(step) < NEWTON_STEP_TOL:
-                return 0 if np.isfinite(q[4]) else 1
+                return 0 if np.isfinite(q[PITCH]) else 1
         return 1
 
     def _full_state(self, y, q):
-        q[list(Y_COORDINATES)] = y[:7]
+        q[list(Y_COORDINATES)] = y[:_NYQ]
         err = self.solve_pitch(q)
         if err:
             return err, None, None, None
@@ -164,8 +163,8 @@ class NumpyBackend:
         except np.linalg.LinAlgError:
             return 2, None, None, None
         u = np.empty(8, dtype=self._dtype)
-        u[list(INDEPENDENT_SPEEDS)] = y[7:]
-        u[list(DEPENDENT_SPEEDS)] = Bm @ y[7:]
+        u[list(INDEPENDENT_SPEEDS)] = y[_NYQ:]
+        u[list(DEPENDENT_SPEEDS)] = Bm @ y[_NYQ:]
         return 0, u, Ad, Bm
 
     def _accelerations(self, q, u, T, Ad, Bm):
@@ -212,7 +211,7 @@ class NumpyBackend:
         y, q5, T, q_out, u_out = self._bound
         q = np.zeros(8, dtype=self._dtype)
         for s in range(n):
-            q[4] = q5[0]
+            q[PITCH] = q5[0]
             err, k1 = self._derivative(y, q, T)
             if not err:
                 err, k2 = self._derivative(y + 0.5 * dt * k1, q, T)
@@ -223,14 +222,14 @@ class NumpyBackend:
             if err:
                 return err, s
             yn = y + dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
-            q[list(Y_COORDINATES)] = yn[:7]
+            q[list(Y_COORDINATES)] = yn[:_NYQ]
             err = self.solve_pitch(q)
             if err:
                 return err, s
             if not np.all(np.isfinite(yn)):
                 return 4, s
             y[:] = yn
-            q5[0] = q[4]
+            q5[0] = q[PITCH]
         err, q, u, _ = self.evaluate(y, q, T, accelerations=False)
         if not err:
             q_out[:], u_out[:] = q, u

@@ -4,41 +4,70 @@ The linear roll-steer dynamics at forward speed v about the upright, straight-ah
 the Jacobian of (roll', steer', roll_rate', steer_rate') with respect to (roll, steer,
 roll_rate, steer_rate).  It is computed from the *nonlinear* model by complex-step
 differentiation, f'(x) = Im f(x + i h) / h, which has no subtractive cancellation and is exact
-to rounding error for h far below the square root of the machine epsilon.
+to rounding error for h far below the square root of the machine epsilon.  The input matrix
+is exact as well: the accelerations are affine in the torques.
+
+:meth:`bicycle_sim.dynamics.simulator.Simulator.linear_model` and
+:meth:`~bicycle_sim.dynamics.simulator.Simulator.eigenvalues` are the public entry points.
 """
 
 import numpy as np
 
+from bicycle_sim.dynamics.names import (
+    COORDINATE_NAMES, INPUT_INDEX, INTEGRATED_INDEX, INTEGRATED_STATE, ROLL_RATE, STEER_RATE)
+
 #: Complex step; any h << 1e-8 gives the same derivative to rounding error.
 COMPLEX_STEP = 1e-30
-# Positions of roll, steer in the integrated state y and of roll_rate, steer_rate.
-_Z_IN_Y = (3, 5, 7, 9)
+#: The linear model's state, in the order of Meijaard et al. (2007).
+LINEAR_STATE = ('roll', 'steer', 'roll_rate', 'steer_rate')
+#: The linear model's inputs (Moore signs).
+LINEAR_INPUTS = ('roll_torque', 'steer_torque')
+# Positions of the linear state in the integrated state y.
+_Z_IN_Y = tuple(INTEGRATED_INDEX[name] for name in LINEAR_STATE)
+# Positions in u (and u') of roll_rate and steer_rate: the linear state's derivatives are
+# u[_RATES] (roll', steer') and u'[_RATES] (roll_rate', steer_rate').
+_RATES = [ROLL_RATE, STEER_RATE]
 
 
 def jacobian(complex_backend, rear_wheel_radius, speed):
     """Return the 4x4 state matrix of (roll, steer, roll_rate, steer_rate) at ``speed``."""
-    y0 = np.zeros(10, dtype=complex)
-    y0[8] = -speed / rear_wheel_radius   # upright: speed = -rr u6 (pitch rate is zero)
-    T = np.zeros(3)
-    jac = np.empty((4, 4))
+    y0 = np.zeros(len(INTEGRATED_STATE), dtype=complex)
+    # upright: speed = -rr u6 (pitch rate is zero)
+    y0[INTEGRATED_INDEX['rear_wheel_rate']] = -speed / rear_wheel_radius
+    T = np.zeros(len(INPUT_INDEX))
+    jac = np.empty((len(LINEAR_STATE), len(LINEAR_STATE)))
     for j, k in enumerate(_Z_IN_Y):
         y = y0.copy()
         y[k] += 1j * COMPLEX_STEP
-        q = np.zeros(8, dtype=complex)
+        q = np.zeros(len(COORDINATE_NAMES), dtype=complex)
         err, q, u, ud = complex_backend.evaluate(y, q, T)
         if err:
             raise RuntimeError(f'linearisation failed at speed {speed} m/s (error {err})')
-        jac[:, j] = np.array([u[3], u[6], ud[3], ud[6]]).imag / COMPLEX_STEP
+        jac[:, j] = np.concatenate([u[_RATES], ud[_RATES]]).imag / COMPLEX_STEP
     return jac
 
 
-def _sorted(values):
-    return np.array(sorted(values, key=lambda z: (z.real, z.imag)))
+def input_matrix(accelerations):
+    """Return the 4x2 input matrix of (roll_torque, steer_torque) on the linear state.
+
+    ``accelerations(T)`` returns u' (u1'..u8') at the linearisation point for the torques T
+    (T4, T6, T7); they are affine in T, so the difference of two evaluations, with and without
+    a unit torque, is exact to rounding.
+    """
+    a0 = accelerations(np.zeros(len(INPUT_INDEX)))
+    B = np.zeros((len(LINEAR_STATE), len(LINEAR_INPUTS)))
+    for column, torque in enumerate(LINEAR_INPUTS):
+        T = np.zeros(len(INPUT_INDEX))
+        T[INPUT_INDEX[torque]] = 1.0
+        a1 = accelerations(T)
+        # Only the rates' rows: the torques do not act on roll' and steer' directly.
+        B[2:, column] = [a1[rate] - a0[rate] for rate in _RATES]
+    return B
 
 
-def eigenvalues(complex_backend, parameters, speed):
-    """Eigenvalues of the upright roll-steer dynamics, sorted by real then imaginary part."""
-    return _sorted(np.linalg.eigvals(jacobian(complex_backend, parameters['rr'], speed)))
+def sorted_eigenvalues(A):
+    """Eigenvalues of a state matrix, sorted by real then imaginary part."""
+    return np.array(sorted(np.linalg.eigvals(A), key=lambda z: (z.real, z.imag)))
 
 
 def weave_real_part(eig):

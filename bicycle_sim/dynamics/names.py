@@ -7,7 +7,11 @@ the front frame E about c3 (steer axis), the front wheel F about e2.  Every angl
 by the right-hand rule about the axis named.  Forward rolling therefore has *negative* wheel
 rates (the wheel axes c2 and e2 point to the rider's right).
 
-ROS-facing code converts from these conventions in :mod:`bicycle_sim.ros_conventions`.
+ROS-facing code converts from these conventions in :mod:`bicycle_sim.interface.conventions`.
+
+Every position of an entry in q, u or the simulator's integrated state y is derived here from
+the tables (:data:`COORDINATE_INDEX`, :data:`SPEED_INDEX`, :data:`INTEGRATED_INDEX` and the
+constants below); no other module writes such a position as a number.
 """
 
 from typing import NamedTuple
@@ -43,16 +47,16 @@ COORDINATES = (
 
 SPEEDS = (
     Entry('u1', 'x_rate', 'm/s', 'n1 component of the velocity of the rear contact point (the '
-          'point of the ground under the rear wheel); u1 = q1\'; dependent'),
+          "point of the ground under the rear wheel); u1 = q1'; dependent"),
     Entry('u2', 'y_rate', 'm/s', 'n2 component of the velocity of the rear contact point; '
-          'u2 = q2\'; dependent'),
-    Entry('u3', 'yaw_rate', 'rad/s', 'yaw rate q3\'; dependent'),
-    Entry('u4', 'roll_rate', 'rad/s', 'roll rate q4\'; independent'),
-    Entry('u5', 'pitch_rate', 'rad/s', 'pitch rate q5\'; dependent'),
-    Entry('u6', 'rear_wheel_rate', 'rad/s', 'rear wheel rate q6\' about c2; independent; '
+          "u2 = q2'; dependent"),
+    Entry('u3', 'yaw_rate', 'rad/s', "yaw rate q3'; dependent"),
+    Entry('u4', 'roll_rate', 'rad/s', "roll rate q4'; independent"),
+    Entry('u5', 'pitch_rate', 'rad/s', "pitch rate q5'; dependent"),
+    Entry('u6', 'rear_wheel_rate', 'rad/s', "rear wheel rate q6' about c2; independent; "
           'negative when rolling forward (-speed/rr when upright)'),
-    Entry('u7', 'steer_rate', 'rad/s', 'steer rate q7\'; independent'),
-    Entry('u8', 'front_wheel_rate', 'rad/s', 'front wheel rate q8\' about e2; dependent; '
+    Entry('u7', 'steer_rate', 'rad/s', "steer rate q7'; independent"),
+    Entry('u8', 'front_wheel_rate', 'rad/s', "front wheel rate q8' about e2; dependent; "
           'negative when rolling forward'),
 )
 
@@ -73,7 +77,35 @@ INPUT_NAMES = tuple(e.name for e in INPUTS)
 #: Index (0-based, into q and u) of each coordinate / speed name.
 COORDINATE_INDEX = {e.name: i for i, e in enumerate(COORDINATES)}
 SPEED_INDEX = {e.name: i for i, e in enumerate(SPEEDS)}
+#: Index (0-based, into T) of each input name.
+INPUT_INDEX = {e.name: i for i, e in enumerate(INPUTS)}
 
 #: The integrated (independent) state of the simulator, in order.
 INTEGRATED_STATE = ('x', 'y', 'yaw', 'roll', 'rear_wheel', 'steer', 'front_wheel',
                     'roll_rate', 'rear_wheel_rate', 'steer_rate')
+
+#: Index (0-based, into the integrated state y) of each name of :data:`INTEGRATED_STATE`.
+INTEGRATED_INDEX = {name: i for i, name in enumerate(INTEGRATED_STATE)}
+#: Positions in q of the integrated coordinates (y[:len(Y_COORDINATES)]), in y's order.
+Y_COORDINATES = tuple(COORDINATE_INDEX[n] for n in INTEGRATED_STATE if n in COORDINATE_INDEX)
+#: Positions in u of the independent speeds (the rest of y), in y's order.
+INDEPENDENT_SPEEDS = tuple(SPEED_INDEX[n] for n in INTEGRATED_STATE if n in SPEED_INDEX)
+#: Positions in u of the dependent speeds (solved from the velocity constraints).
+DEPENDENT_SPEEDS = tuple(i for i, n in enumerate(SPEED_NAMES) if n not in INTEGRATED_STATE)
+
+# Positions in q of single coordinates.
+X = COORDINATE_INDEX['x']
+Y = COORDINATE_INDEX['y']
+YAW = COORDINATE_INDEX['yaw']
+ROLL = COORDINATE_INDEX['roll']
+PITCH = COORDINATE_INDEX['pitch']
+REAR_WHEEL = COORDINATE_INDEX['rear_wheel']
+STEER = COORDINATE_INDEX['steer']
+FRONT_WHEEL = COORDINATE_INDEX['front_wheel']
+# Positions in u of single speeds.
+X_RATE = SPEED_INDEX['x_rate']
+Y_RATE = SPEED_INDEX['y_rate']
+ROLL_RATE = SPEED_INDEX['roll_rate']
+PITCH_RATE = SPEED_INDEX['pitch_rate']
+REAR_WHEEL_RATE = SPEED_INDEX['rear_wheel_rate']
+STEER_RATE = SPEED_INDEX['steer_rate']

@@ -1,7 +1,8 @@
 /*
  * Runtime of the compiled bicycle model.  Appended to the generated expressions
  * (expr_holonomic, expr_constraints, expr_dynamics, expr_energy, expr_geometry)
- * by bicycle_sim.codegen; bicycle_sim/numpy_backend.py is the same algorithm in Python.
+ * by bicycle_sim.dynamics.codegen; NumpyBackend in bicycle_sim/dynamics/backend.py is the
+ * same algorithm in Python.
  *
  * Integrated state y[10] = q1, q2, q3, q4, q6, q7, q8, u4, u6, u7 (the independent states).
  * Pitch q5 is solved from the holonomic constraint by Newton's method at every evaluation

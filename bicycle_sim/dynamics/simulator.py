@@ -5,23 +5,27 @@ import math
 import numpy as np
 
 from bicycle_sim.dynamics import backend as _backend
+from bicycle_sim.dynamics import linearisation
 from bicycle_sim.dynamics import parameters as _parameters
-from bicycle_sim.dynamics.names import COORDINATE_NAMES, INPUT_NAMES, SPEED_NAMES
+from bicycle_sim.dynamics.names import (
+    COORDINATE_NAMES, INDEPENDENT_SPEEDS, INPUT_NAMES, INTEGRATED_INDEX, INTEGRATED_STATE, PITCH,
+    PITCH_RATE, REAR_WHEEL_RATE, SPEED_NAMES, X_RATE, Y_COORDINATES, Y_RATE)
 from bicycle_sim.errors import IntegrationError
 
-# Index constants of Moore's q/u (0-based).
-_X, _Y, _YAW, _ROLL, _PITCH, _REAR, _STEER, _FRONT = range(8)
-_IND = list(_backend.INDEPENDENT_SPEEDS)
-_DEP = list(_backend.DEPENDENT_SPEEDS)
-_YQ = list(_backend.Y_COORDINATES)
+_IND = list(INDEPENDENT_SPEEDS)
+_YQ = list(Y_COORDINATES)
+_NY, _NQ = len(INTEGRATED_STATE), len(COORDINATE_NAMES)
 #: Points reported by :meth:`Simulator.points`, in the generated order.
 POINT_NAMES = ('rear_contact', 'rear_wheel_centre', 'rear_frame_mass_centre',
                'steer_axis_point', 'front_wheel_centre', 'front_frame_mass_centre',
                'front_contact')
 #: Bodies reported by :meth:`Simulator.body_poses`: (mass centre point, frame).
 BODY_NAMES = ('rear_frame', 'rear_wheel', 'front_frame', 'front_wheel')
-_BODY_POINT = {'rear_frame': 2, 'rear_wheel': 1, 'front_frame': 5, 'front_wheel': 4}
-_BODY_FRAME = {'rear_frame': 0, 'rear_wheel': 1, 'front_frame': 2, 'front_wheel': 3}
+_BODY_POINT = {body: POINT_NAMES.index(point) for body, point in (
+    ('rear_frame', 'rear_frame_mass_centre'), ('rear_wheel', 'rear_wheel_centre'),
+    ('front_frame', 'front_frame_mass_centre'), ('front_wheel', 'front_wheel_centre'))}
+# The generated frames are C, D, E, F (bicycle_sim.dynamics.model.FRAMES), one per body.
+_BODY_FRAME = {body: i for i, body in enumerate(BODY_NAMES)}
 
 
 def _finite(name, value):
@@ -41,13 +45,14 @@ class Simulator:
     ----------
     parameters : None, str, path or mapping
         None for the Meijaard et al. (2007) benchmark bicycle; otherwise a parameter file or
-        mapping accepted by :func:`bicycle_sim.parameters.load_parameters`.
+        mapping accepted by :func:`bicycle_sim.dynamics.parameters.load_parameters`.
     dt : float
         Integration step [s], 0 < dt <= 0.1.
     backend : {'auto', 'compiled', 'numpy'}
         'auto' uses the compiled model, or the (slower) NumPy model if there is no C compiler.
 
-    The state is Moore's q1..q8 and u1..u8 (:mod:`bicycle_sim.names` documents every entry).
+    The state is Moore's q1..q8 and u1..u8 (:mod:`bicycle_sim.dynamics.names` documents every
+    entry).
     Integration is classic fourth-order Runge-Kutta on the independent states
     x, y, yaw, roll, rear_wheel, steer, front_wheel, roll_rate, rear_wheel_rate, steer_rate;
     at every stage the pitch is solved from the holonomic constraint by Newton's method and
@@ -65,19 +70,19 @@ class Simulator:
         self._backend = _backend.load_backend(self._p, backend)
         # The state lives in these arrays, which are never reallocated: the backend is bound
         # to them and steps them in place.
-        self._y = np.zeros(10)
+        self._y = np.zeros(_NY)
         self._q5 = np.zeros(1)
-        self._T = np.zeros(3)
-        self._q = np.zeros(8)
-        self._u = np.zeros(8)
+        self._T = np.zeros(len(INPUT_NAMES))
+        self._q = np.zeros(_NQ)
+        self._u = np.zeros(len(SPEED_NAMES))
         self._backend.bind(self._y, self._q5, self._T, self._q, self._u)
         self._time = 0.0
         self._steps = 0
         # Pitch of the upright bicycle steered straight ahead: the Newton start for reset().
-        q = np.zeros(8)
+        q = np.zeros(_NQ)
         if self._backend.solve_pitch(q):
             raise ValueError('the front wheel cannot touch the ground with these parameters')
-        self._nominal_pitch = float(q[4])
+        self._nominal_pitch = float(q[PITCH])
         self.reset()
 
     # ----------------------------------------------------------------------------------
@@ -120,7 +125,7 @@ class Simulator:
 
     @property
     def state(self):
-        """All coordinates and speeds by name (see :mod:`bicycle_sim.names`)."""
+        """All coordinates and speeds by name (see :mod:`bicycle_sim.dynamics.names`)."""
         return dict(zip(COORDINATE_NAMES + SPEED_NAMES,
                         map(float, np.concatenate([self._q, self._u]))))
 
@@ -132,7 +137,7 @@ class Simulator:
     @property
     def speed(self):
         """Speed of the rear contact point over the ground [m/s]."""
-        return math.hypot(self._u[_X], self._u[_Y])
+        return math.hypot(self._u[X_RATE], self._u[Y_RATE])
 
     # ----------------------------------------------------------------------------------
     # state
@@ -147,6 +152,19 @@ class Simulator:
         non-finite arguments, both speed and rear_wheel_rate, or a configuration in which the
         front wheel cannot touch the ground; the previous state is then kept.
         """
+        yv, q5, q, u = self._initial_state(speed, rear_wheel_rate, roll=roll, steer=steer,
+                                           roll_rate=roll_rate, steer_rate=steer_rate, yaw=yaw,
+                                           x=x, y=y)
+        self._y[:] = yv
+        self._q5[:] = q5
+        self._q[:], self._u[:] = q, u
+        self._T[:] = 0.0
+        self._time = 0.0
+        self._steps = 0
+
+    def _initial_state(self, speed=None, rear_wheel_rate=None, roll=0.0, steer=0.0,
+                       roll_rate=0.0, steer_rate=0.0, yaw=0.0, x=0.0, y=0.0):
+        """Return (y, q5, q, u) for :meth:`reset` (same arguments); the state is not changed."""
         if speed is not None and rear_wheel_rate is not None:
             raise ValueError('give speed or rear_wheel_rate, not both '
                              f'(got speed={speed!r}, rear_wheel_rate={rear_wheel_rate!r})')
@@ -155,10 +173,11 @@ class Simulator:
             ('steer_rate', steer_rate), ('yaw', yaw), ('x', x), ('y', y))}
         speed = None if speed is None else _finite('speed', speed)
         wheel = 0.0 if rear_wheel_rate is None else _finite('rear_wheel_rate', rear_wheel_rate)
-        yv = np.zeros(10)
-        yv[:7] = [values['x'], values['y'], values['yaw'], values['roll'], 0.0,
-                  values['steer'], 0.0]
-        yv[7:] = [values['roll_rate'], wheel, values['steer_rate']]
+        yv = np.zeros(_NY)   # the wheel angles are 0
+        for name, value in values.items():
+            yv[INTEGRATED_INDEX[name]] = value
+        wheel_rate = INTEGRATED_INDEX['rear_wheel_rate']
+        yv[wheel_rate] = wheel
         q5 = np.array([self._nominal_pitch])
         err, q, u = self._consistent(yv, q5)
         if err:
@@ -168,30 +187,25 @@ class Simulator:
             # The contact speed -rr (u5 + u6) is linear in u6 (u5 depends linearly on u4, u6,
             # u7): evaluate it at u6 = 0 and u6 = 1 and solve.
             rr = self._parameters['rr']
-            yv[8] = 0.0
+            yv[wheel_rate] = 0.0
             _, _, u0 = self._consistent(yv, q5)
-            yv[8] = 1.0
+            yv[wheel_rate] = 1.0
             _, _, u1 = self._consistent(yv, q5)
-            s0 = -rr * (u0[_PITCH] + u0[_REAR])
-            s1 = -rr * (u1[_PITCH] + u1[_REAR])
+            s0 = -rr * (u0[PITCH_RATE] + u0[REAR_WHEEL_RATE])
+            s1 = -rr * (u1[PITCH_RATE] + u1[REAR_WHEEL_RATE])
             if s1 == s0:
                 raise ValueError('speed cannot be set in this configuration')
-            yv[8] = (speed - s0) / (s1 - s0)
+            yv[wheel_rate] = (speed - s0) / (s1 - s0)
             err, q, u = self._consistent(yv, q5)
-        self._y[:] = yv
-        self._q5[:] = q5
-        self._q[:], self._u[:] = q, u
-        self._T[:] = 0.0
-        self._time = 0.0
-        self._steps = 0
+        return yv, q5, q, u
 
     def _consistent(self, yv, q5):
         """Return (error, q, u) for the integrated state yv; q5 in/out (warm start)."""
-        q = np.zeros(8)
-        q[_PITCH] = q5[0]
+        q = np.zeros(_NQ)
+        q[PITCH] = q5[0]
         err, q, u, _ = self._backend.evaluate(yv, q, self._T, accelerations=False)
         if not err:
-            q5[0] = q[_PITCH]
+            q5[0] = q[PITCH]
         return err, q, u
 
     def set_state(self, q, u):
@@ -202,12 +216,12 @@ class Simulator:
         """
         q = np.asarray(q, dtype=float)
         u = np.asarray(u, dtype=float)
-        if q.shape != (8,) or u.shape != (8,):
+        if q.shape != (_NQ,) or u.shape != (_NQ,):
             raise ValueError(f'q and u must have 8 entries, got {q.shape} and {u.shape}')
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(u))):
             raise ValueError('q and u must be finite')
         yv = np.concatenate([q[_YQ], u[_IND]])
-        q5 = np.array([q[_PITCH]])
+        q5 = np.array([q[PITCH]])
         err, qc, uc = self._consistent(yv, q5)
         if err:
             raise ValueError(f'inconsistent state: {_backend.error_message(err)}')
@@ -231,11 +245,12 @@ class Simulator:
                 _finite('steer_torque', steer_torque))
 
     def step(self, n=1, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
-        """Advance n steps of dt with constant torques [N m] (signs: :mod:`bicycle_sim.names`).
+        """Advance n steps of dt with constant torques [N m].
 
-        Raises ValueError for n < 1 or non-finite torques (nothing is changed) and
-        :class:`bicycle_sim.backend.IntegrationError` if the model cannot be evaluated (the
-        bicycle has fallen flat or the state diverged); the state is then the last good one.
+        Signs as in :mod:`bicycle_sim.dynamics.names`.  Raises ValueError for n < 1 or
+        non-finite torques (nothing is changed) and :class:`bicycle_sim.errors.IntegrationError`
+        if the model cannot be evaluated (the bicycle has fallen flat or the state diverged);
+        the state is then the last good one.
         """
         if n.__class__ is not int and (isinstance(n, bool)
                                        or not isinstance(n, (int, np.integer))):
@@ -258,8 +273,11 @@ class Simulator:
     def accelerations(self, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
         """Return u1'..u8' at the current state with these torques [N m]."""
         T = np.array(self._torques(roll_torque, rear_wheel_torque, steer_torque))
-        q = self._q.copy()
-        err, _, _, ud = self._backend.evaluate(self._y, q, T)
+        return self._accelerations_at(self._y, self._q, T)
+
+    def _accelerations_at(self, y, q, T):
+        """Return u1'..u8' at the integrated state y (q: coordinates, q5 the warm start)."""
+        err, _, _, ud = self._backend.evaluate(y, q.copy(), T)
         if err:
             raise IntegrationError(err, _backend.error_message(err), self._time)
         return ud
@@ -269,7 +287,7 @@ class Simulator:
             return self._q, self._u
         q = np.ascontiguousarray(q, dtype=float)
         u = np.ascontiguousarray(u, dtype=float)
-        if q.shape != (8,) or u.shape != (8,):
+        if q.shape != (_NQ,) or u.shape != (_NQ,):
             raise ValueError(f'q and u must have 8 entries, got {q.shape} and {u.shape}')
         return q, u
 
@@ -298,7 +316,7 @@ class Simulator:
     def points(self):
         """Positions [m] in N (z down) of the named points (:data:`POINT_NAMES`)."""
         P, _ = self._backend.geometry(self._q)
-        return dict(zip(POINT_NAMES, P.reshape(7, 3)))
+        return dict(zip(POINT_NAMES, P.reshape(len(POINT_NAMES), 3)))
 
     def body_poses(self):
         """Return {body: (mass centre [m] in N, rotation matrix N <- body frame)}.
@@ -307,22 +325,40 @@ class Simulator:
         (C for the rear frame, D rear wheel, E front frame, F front wheel).
         """
         P, R = self._backend.geometry(self._q)
-        P, R = P.reshape(7, 3), R.reshape(4, 3, 3)
+        P, R = P.reshape(len(POINT_NAMES), 3), R.reshape(len(BODY_NAMES), 3, 3)
         return {b: (P[_BODY_POINT[b]], R[_BODY_FRAME[b]]) for b in BODY_NAMES}
 
     def eigenvalues(self, speed):
         """Eigenvalues of the upright roll-steer dynamics at the given speed [m/s].
 
-        The Jacobian of (roll', steer', roll_rate'', steer_rate'') with respect to (roll,
-        steer, roll_rate, steer_rate) at the upright, straight-ahead state is computed by
-        complex-step differentiation of the nonlinear model (exact to rounding error).
+        The eigenvalues of the state matrix A of :meth:`linear_model` (not computing B).
         Returned sorted by real part, then imaginary part.
         """
-        from bicycle_sim.dynamics import linearisation as linear
-        return linear.eigenvalues(self._complex_backend(), self._parameters,
-                                  _finite('speed', speed))
+        return linearisation.sorted_eigenvalues(self._state_matrix(_finite('speed', speed)))
+
+    def linear_model(self, speed):
+        """Return (A 4x4, B 4x2) of the upright roll-steer dynamics at forward ``speed`` [m/s].
+
+        State (roll, steer, roll_rate, steer_rate), inputs (roll_torque T4, steer_torque T7), in
+        Moore signs (the order and signs of Meijaard et al. 2007).  A is the Jacobian of (roll',
+        steer', roll_rate', steer_rate') at the upright, straight-ahead state, computed by
+        complex-step differentiation of the nonlinear model; B the response of the
+        accelerations to unit torques (they are affine in the torques).  Both are exact to
+        rounding error (:mod:`bicycle_sim.dynamics.linearisation`).  The simulator's state is
+        not changed.
+        """
+        speed = _finite('speed', speed)
+        A = self._state_matrix(speed)
+        y, _, q, _ = self._initial_state(speed)   # upright, straight ahead
+        B = linearisation.input_matrix(lambda T: self._accelerations_at(y, q, T))
+        return A, B
+
+    def _state_matrix(self, speed):
+        """The state matrix A of :meth:`linear_model` at ``speed`` (a float)."""
+        return linearisation.jacobian(self._complex_backend(), self._parameters['rr'], speed)
 
     def _complex_backend(self):
+        """The NumPy backend with complex arithmetic (for complex-step derivatives), cached."""
         if getattr(self, '_cbackend', None) is None:
             from bicycle_sim.dynamics import codegen
             self._cbackend = _backend.NumpyBackend(codegen.ensure_expressions(), self._p,

@@ -1,78 +1,36 @@
 """Self-stability of the upright bicycle: eigenvalues against speed (ROS-free).
 
-``bicycle_sim eig --speeds START:STOP:STEP [--plot FILE.png] [--json] [--parameters FILE]``
+``bicycle_sim eig --speeds START:STOP:STEP [--plot FILE.png] [--json] [--bicycle FILE]``
+(:mod:`bicycle_sim.cli.eig`) shows these results.
 
 The eigenvalues at each speed are those of the model's exact linearisation
-(:func:`bicycle_sim.linear.jacobian`, complex-step differentiation of the nonlinear model)
-about the upright, straight-ahead state, state (roll, steer, roll_rate, steer_rate).  The weave
-speed (the weave pair's real part crosses zero to negative) and the capsize speed (a real
-eigenvalue crosses zero to positive, a root of det(J)) are found by Brent's method
-(:func:`bicycle_sim.linear.critical_speeds`) inside [START, STOP]; the bicycle is self-stable
-between them.  The plot follows Meijaard et al. (2007) Fig. 3: real parts (solid) and
-imaginary parts (dashed) against speed, the stable range shaded.
+(:meth:`bicycle_sim.dynamics.simulator.Simulator.eigenvalues`, complex-step differentiation of
+the nonlinear model) about the upright, straight-ahead state, state (roll, steer, roll_rate,
+steer_rate).  The weave speed (the weave pair's real part crosses zero to negative) and the
+capsize speed (a real eigenvalue crosses zero to positive, a root of det(J)) are found by
+Brent's method (:func:`bicycle_sim.dynamics.linearisation.critical_speeds`) inside [START,
+STOP]; the bicycle is self-stable between them.  The plot follows Meijaard et al. (2007)
+Fig. 3: real parts (solid) and imaginary parts (dashed) against speed, the stable range shaded.
 
-:func:`analyse` returns the result as a dict (also the ``--json`` output, see its docstring);
-the command only parses arguments and delegates.
+:func:`analyze` returns the result as a dict (also the ``--json`` output, see its docstring).
 """
 
-import argparse
-import json
-import math
 import os
-import sys
 
 import numpy as np
 
-__all__ = ['MAX_SPEEDS', 'add_eig_parser', 'analyse', 'format_text', 'main', 'parse_speeds',
-           'plot']
+__all__ = ['ROOT_GRID', 'analyze', 'format_text', 'plot']
 
-#: Most speeds one command evaluates (about 1 ms each).
-MAX_SPEEDS = 100001
 #: Bracketing grid of the root finding: this many points over [START, STOP].
 ROOT_GRID = 201
 
 
-def parse_speeds(text):
-    """Argparse type: ``START:STOP:STEP`` [m/s] -> the speeds START, START+STEP, ..., <= STOP.
-
-    Needs 0 <= START < STOP, STEP > 0, all finite, at most :data:`MAX_SPEEDS` speeds; STOP is
-    included when it is on the grid (to 1e-9 of a step).
-    """
-    parts = str(text).split(':')
-    if len(parts) != 3:
-        raise argparse.ArgumentTypeError(f'{text!r} is not START:STOP:STEP')
-    values = []
-    for name, part in zip(('START', 'STOP', 'STEP'), parts):
-        try:
-            value = float(part)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{name} {part!r} in {text!r} is not a number') \
-                from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f'{name} {part!r} in {text!r} is not finite')
-        values.append(value)
-    start, stop, step = values
-    if start < 0:
-        raise argparse.ArgumentTypeError(f'START {parts[0]!r} in {text!r} is negative')
-    if not stop > start:
-        raise argparse.ArgumentTypeError(f'STOP {parts[1]!r} in {text!r} is not > START')
-    if not step > 0:
-        raise argparse.ArgumentTypeError(f'STEP {parts[2]!r} in {text!r} is not > 0')
-    count = math.floor((stop - start) / step + 1e-9) + 1
-    if count > MAX_SPEEDS:
-        raise argparse.ArgumentTypeError(f'{text!r} gives {count} speeds, more than '
-                                         f'{MAX_SPEEDS}')
-    if count < 2:
-        raise argparse.ArgumentTypeError(f'{text!r} gives fewer than 2 speeds')
-    return start + step * np.arange(count)
-
-
-def analyse(parameters=None, speeds=None):
+def analyze(parameters=None, speeds=None):
     """Eigenvalues against speed and the weave and capsize speeds.
 
     ``parameters``: a parameter file path (None: the benchmark bicycle) or a mapping accepted
-    by :func:`bicycle_sim.parameters.load_parameters`; ``speeds`` [m/s], increasing (default
-    0 to 10 in steps of 0.01).  Returns a JSON-ready dict:
+    by :func:`bicycle_sim.dynamics.parameters.load_parameters`; ``speeds`` [m/s], increasing
+    (default 0 to 10 in steps of 0.01).  Returns a JSON-ready dict:
 
     ``parameters``  the file (or None for the benchmark bicycle, ``'mapping'`` for a dict);
     ``speeds``      list of n speeds [m/s];
@@ -81,22 +39,21 @@ def analyse(parameters=None, speeds=None):
     ``weave_speed``, ``capsize_speed``  [m/s] found in [speeds[0], speeds[-1]], or None;
     ``stable``      n booleans: all real parts < 0.
     """
-    from bicycle_sim.dynamics.simulator import Simulator
     from bicycle_sim.dynamics import linearisation as linear
+    from bicycle_sim.dynamics.simulator import Simulator
     speeds = np.arange(0.0, 10.0 + 5e-3, 0.01) if speeds is None else np.asarray(
         speeds, dtype=float)
     if speeds.ndim != 1 or len(speeds) < 2 or not np.all(np.isfinite(speeds)) or np.any(
             np.diff(speeds) <= 0):
         raise ValueError('speeds must be at least 2 finite, strictly increasing numbers')
     sim = Simulator(parameters)
-    backend, p = sim._complex_backend(), sim.parameters
 
     memo = {}   # the root finding evaluates weave and det on the same grid
 
     def eig(v):
         v = float(v)
         if v not in memo:
-            memo[v] = linear.eigenvalues(backend, p, v)
+            memo[v] = sim.eigenvalues(v)
         return memo[v]
 
     values = np.array([eig(v) for v in speeds])
@@ -120,7 +77,7 @@ def _complex(result):
 
 
 def format_text(result):
-    """A short human-readable summary of an :func:`analyse` result."""
+    """A short human-readable summary of an :func:`analyze` result."""
     speeds = result['speeds']
     name = result['parameters'] or 'the benchmark bicycle'
 
@@ -136,9 +93,8 @@ def format_text(result):
         lines.append(f'self-stable from {result["weave_speed"]:.4f} to '
                      f'{result["capsize_speed"]:.4f} m/s')
     values = _complex(result)
-    marks = sorted({0, len(speeds) - 1} | {int(i) for i in np.linspace(0, len(speeds) - 1,
-                                                                            min(len(speeds),
-                                                                                6))})
+    grid = np.linspace(0, len(speeds) - 1, min(len(speeds), 6))
+    marks = sorted({0, len(speeds) - 1} | {int(i) for i in grid})
     for i in marks:
         eig = ', '.join(f'{z.real:.4f}{z.imag:+.4f}j' if z.imag else f'{z.real:.4f}'
                         for z in values[i])
@@ -178,8 +134,8 @@ def plot(result, path):
                         xytext=(2, -12), textcoords='offset points', fontsize=9)
     ax.axhline(0.0, color='k', lw=0.8)
     low = np.nanpercentile(real, 5)
-    ax.set_ylim(max(-10.0, low - 1.0), max(10.0, float(np.nanmax(imag))
-                                               if np.any(np.isfinite(imag)) else 10.0))
+    high = float(np.nanmax(imag)) if np.any(np.isfinite(imag)) else 10.0
+    ax.set_ylim(max(-10.0, low - 1.0), max(10.0, high))
     ax.set_xlim(speeds[0], speeds[-1])
     ax.set_xlabel('speed v [m/s]')
     ax.set_ylabel('eigenvalue parts [1/s]')
@@ -190,64 +146,3 @@ def plot(result, path):
     ax.grid(True, lw=0.3)
     fig.tight_layout()
     fig.savefig(path, format='png')
-
-
-def _check_plot_path(path):
-    """Argparse type for --plot: a .png file in an existing directory."""
-    if not str(path).lower().endswith('.png'):
-        raise argparse.ArgumentTypeError(f'{path!r} does not end in .png')
-    directory = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise argparse.ArgumentTypeError(f'directory {directory!r} of {path!r} does not exist')
-    return path
-
-
-def run_eig(args):
-    """Handler of the ``eig`` verb (``args`` from :func:`add_eig_parser`); returns 0."""
-    result = analyse(args.parameters, args.speeds)
-    if args.plot:
-        plot(result, args.plot)
-    if args.json:
-        json.dump(result, sys.stdout)
-        sys.stdout.write('\n')
-    else:
-        print(format_text(result))
-        if args.plot:
-            print(f'plot written to {args.plot}')
-    return 0
-
-
-def add_eig_parser(subparsers):
-    """Register the ``eig`` verb on an argparse subparsers object; return its parser."""
-    eig = subparsers.add_parser(
-        'eig', help='eigenvalues of the upright bicycle against speed; weave, capsize speeds',
-        description=__doc__.splitlines()[0])
-    eig.add_argument('--speeds', type=parse_speeds, default='0:10:0.01',
-                     metavar='START:STOP:STEP', help='speeds [m/s] (0:10:0.01); the weave and '
-                     'capsize speeds are searched in [START, STOP]')
-    eig.add_argument('--plot', type=_check_plot_path, default=None, metavar='FILE.png',
-                     help='write the Meijaard 2007 Fig. 3 style plot to this PNG file')
-    eig.add_argument('--json', action='store_true',
-                     help='print the result as JSON (keys weave_speed, capsize_speed, speeds, '
-                     'eigenvalues, stable, parameters)')
-    eig.add_argument('--parameters', default=None, metavar='FILE',
-                     help='bicycle parameter file (default: the benchmark bicycle)')
-    eig.set_defaults(func=run_eig)
-    return eig
-
-
-def main(argv=None):
-    """Run ``bicycle_sim eig`` with the arguments ``argv`` (after ``eig``); return the status."""
-    from bicycle_sim.dynamics.parameters import ParameterError
-    parser = argparse.ArgumentParser(prog='bicycle_sim')
-    add_eig_parser(parser.add_subparsers(dest='command', required=True))
-    args = parser.parse_args(['eig'] + list(sys.argv[1:] if argv is None else argv))
-    try:
-        return args.func(args)
-    except (ParameterError, ValueError, FileNotFoundError) as exc:
-        print(f'bicycle_sim eig: error: {exc}', file=sys.stderr)
-        return 2
-
-
-if __name__ == '__main__':
-    sys.exit(main())
