@@ -202,8 +202,8 @@ def base_twist(base_rotation_ros, velocity_ros, angular_velocity_ros):
     nav_msgs/Odometry gives the twist in the child frame: ``R^T v`` and ``R^T w``.
     """
     Rt = np.asarray(base_rotation_ros, dtype=float).T
-    return Rt @ np.asarray(velocity_ros, dtype=float), Rt @ np.asarray(angular_velocity_ros,
-                                                                        dtype=float)
+    return (Rt @ np.asarray(velocity_ros, dtype=float),
+            Rt @ np.asarray(angular_velocity_ros, dtype=float))
 
 
 # ------------------------------------------------------------------------------------------

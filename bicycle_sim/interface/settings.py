@@ -26,55 +26,56 @@ class SettingSpec(NamedTuple):
     read_only: bool = False
 
 
-#: Every setting of the simulator node.  Initial conditions use REP-103 signs (see ros_conventions).
+#: Every setting of the simulator node.  Initial conditions use REP-103 signs (see
+#: bicycle_sim.interface.conventions).
 SETTINGS = (
     SettingSpec('rate_hz', 1000, 'Integration rate [Hz]; the fixed step is 1/rate_hz s.',
-                  (10, 100000), read_only=True),
+                (10, 100000), read_only=True),
     SettingSpec('publish_rate_hz', 100.0, 'Publication rate [Hz] of joint_states, pose, odom, '
-                  'state, markers and /clock; rate_hz / publish_rate_hz must be an integer.',
-                  (0.1, 100000.0)),
+                'state, markers and /clock; rate_hz / publish_rate_hz must be an integer.',
+                (0.1, 100000.0)),
     SettingSpec('real_time_factor', 1.0, 'Simulation seconds per wall-clock second [-]; '
-                  '0 = as fast as possible.', (0.0, 1000.0)),
+                '0 = as fast as possible.', (0.0, 1000.0)),
     SettingSpec('bicycle', 'benchmark', 'Bicycle parameter file: a path to a YAML file, or '
-                  'the name of one shipped in share/bicycle_sim/config/bicycles (benchmark, '
-                  'benchmark_moore).', read_only=True),
+                'the name of one shipped in share/bicycle_sim/config/bicycles (benchmark, '
+                'benchmark_moore).', read_only=True),
     SettingSpec('initial_speed', 4.6, 'Initial forward speed of the rear contact point '
-                  '[m/s] (applied at start-up and on reset).', (-50.0, 50.0)),
+                '[m/s] (applied at start-up and on reset).', (-50.0, 50.0)),
     SettingSpec('initial_roll', 0.0, 'Initial roll [rad], about x forward: positive leans '
-                  'right.', (-1.5, 1.5)),
+                'right.', (-1.5, 1.5)),
     SettingSpec('initial_roll_rate', 0.5, 'Initial roll rate [rad/s], positive leaning '
-                  'right.', (-50.0, 50.0)),
+                'right.', (-50.0, 50.0)),
     SettingSpec('initial_steer', 0.0, 'Initial steer_joint angle [rad], about the steer axis '
-                  'pointing up: positive steers left.', (-1.5, 1.5)),
+                'pointing up: positive steers left.', (-1.5, 1.5)),
     SettingSpec('initial_steer_rate', 0.0, 'Initial steer_joint rate [rad/s], positive '
-                  'steering left.', (-50.0, 50.0)),
+                'steering left.', (-50.0, 50.0)),
     SettingSpec('initial_yaw', 0.0, 'Initial heading [rad] in odom, about z up: positive '
-                  'turns left.', (-2.0 * _PI, 2.0 * _PI)),
+                'turns left.', (-2.0 * _PI, 2.0 * _PI)),
     SettingSpec('initial_x', 0.0, 'Initial rear contact point x [m] in odom.', (-1e6, 1e6)),
     SettingSpec('initial_y', 0.0, 'Initial rear contact point y [m] in odom (left).',
-                  (-1e6, 1e6)),
+                (-1e6, 1e6)),
     SettingSpec('command_timeout', 0.5, 'A torque topic silent for this long [s] of '
-                  'simulation time counts as zero; 0 = commands never time out.',
-                  (0.0, 3600.0)),
+                'simulation time counts as zero; 0 = commands never time out.',
+                (0.0, 3600.0)),
     SettingSpec('max_roll_torque', 200.0, 'roll_torque commands are clamped to '
-                  '+/- this [N m].', (0.0, 1e5)),
+                '+/- this [N m].', (0.0, 1e5)),
     SettingSpec('max_rear_wheel_torque', 100.0, 'rear_wheel_torque commands are clamped to '
-                  '+/- this [N m].', (0.0, 1e5)),
+                '+/- this [N m].', (0.0, 1e5)),
     SettingSpec('max_steer_torque', 20.0, 'steer_torque commands are clamped to '
-                  '+/- this [N m].', (0.0, 1e5)),
+                '+/- this [N m].', (0.0, 1e5)),
     SettingSpec('fall_angle', _PI / 4.0, '|roll| beyond this [rad] is a fall.', (0.01, 1.55)),
     SettingSpec('on_fall', 'stop', 'What a fall does: "stop" (the bicycle stops until '
-                  'reset) or "reset" (back to the initial conditions at once).'),
+                'reset) or "reset" (back to the initial conditions at once).'),
     SettingSpec('publish_clock', False, 'Publish the simulation time on /clock '
-                  '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
+                '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
     SettingSpec('frame_id', 'odom', 'Fixed frame of pose, odom and markers.',
-                  read_only=True),
+                read_only=True),
     SettingSpec('base_frame_id', 'base_link', 'Child frame of odom (the rear frame at the '
-                  'rear contact point).', read_only=True),
+                'rear contact point).', read_only=True),
     SettingSpec('record', '', 'Record the run: a path ending in .mcap, or a directory in which '
-                  '<YYYYmmdd-HHMMSS>.mcap is created; empty = no recording.', read_only=True),
+                '<YYYYmmdd-HHMMSS>.mcap is created; empty = no recording.', read_only=True),
     SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
-                  '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+                '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
 )
 SPECS = {spec.name: spec for spec in SETTINGS}
 ON_FALL_CHOICES = ('stop', 'reset')

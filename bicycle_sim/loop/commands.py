@@ -1,8 +1,8 @@
 """Torque commands as the simulator applies them: latest value, clamping, timeouts (ROS-free).
 
 :class:`bicycle_sim.loop.simulation.SimulationLoop` owns one :class:`TorqueCommands`, so the
-node, headless runs and replay apply exactly the same torques.  Times are the simulation clock in integer nanoseconds; values are in the
-command topics' (REP-103) signs, N m.
+node, headless runs and replay apply exactly the same torques.  Times are the simulation clock
+in integer nanoseconds; values are in the command topics' (REP-103) signs, N m.
 """
 
 import math

@@ -1,8 +1,8 @@
 """The ROS 2 node ``balance_controller``: keeps the simulated bicycle upright at a target speed.
 
 A thin layer over :mod:`bicycle_sim.control` (the gain design and the control law, ROS-free);
-sign conversions come from :mod:`bicycle_sim.interface.conventions`.  All names are relative, so it
-runs in the namespace of the bicycle it controls.
+sign conversions come from :mod:`bicycle_sim.interface.conventions`.  All names are relative,
+so it runs in the namespace of the bicycle it controls.
 
 Subscription
     ``state`` (sensor_msgs/JointState)  the simulator's coordinates and rates by name, ROS
@@ -55,37 +55,37 @@ _W = control.DEFAULT_WEIGHTS
 #: Every parameter of the node.
 SETTINGS = (
     SettingSpec('target_speed', 4.6, 'Forward speed [m/s] the rear wheel torque holds.',
-                  (0.0, 30.0)),
+                (0.0, 30.0)),
     SettingSpec('max_steer_torque', 15.0, 'steer_torque commands are limited to +/- this '
-                  '[N m].', (0.01, 1000.0)),
+                '[N m].', (0.01, 1000.0)),
     SettingSpec('max_rear_wheel_torque', 30.0, 'rear_wheel_torque commands are limited to '
-                  '+/- this [N m].', (0.01, 1000.0)),
+                '+/- this [N m].', (0.01, 1000.0)),
     SettingSpec('speed_bandwidth', 1.0, 'Both poles of the PI speed loop are placed at '
-                  '-speed_bandwidth [rad/s] (gains from the model\'s d(speed\')/d(torque)).',
-                  (0.01, 20.0), read_only=True),
+                "-speed_bandwidth [rad/s] (gains from the model's d(speed')/d(torque)).",
+                (0.01, 20.0), read_only=True),
     SettingSpec('state_timeout', 0.5, 'No state message for this long [s, wall clock]: '
-                  'publish zero torques and warn.', (0.01, 60.0)),
+                'publish zero torques and warn.', (0.01, 60.0)),
     SettingSpec('bicycle', 'benchmark', 'Bicycle parameter file the gains are designed for '
-                  '(a path, or a name shipped in share/bicycle_sim/config/bicycles); must be '
-                  'the simulator\'s.', read_only=True),
+                '(a path, or a name shipped in share/bicycle_sim/config/bicycles); must be '
+                "the simulator's.", read_only=True),
     SettingSpec('schedule_min_speed', 0.5, 'Lowest LQR design speed [m/s]; below it the '
-                  'gains of this speed are used.', (0.05, 50.0), read_only=True),
+                'gains of this speed are used.', (0.05, 50.0), read_only=True),
     SettingSpec('schedule_max_speed', 12.0, 'Highest LQR design speed [m/s]; above it the '
-                  'gains of this speed are used.', (0.1, 50.0), read_only=True),
+                'gains of this speed are used.', (0.1, 50.0), read_only=True),
     SettingSpec('schedule_step', 0.25, 'Spacing of the LQR design speeds [m/s]; gains are '
-                  'interpolated linearly in between.', (0.01, 10.0), read_only=True),
+                'interpolated linearly in between.', (0.01, 10.0), read_only=True),
     SettingSpec('bryson_roll', _W.roll, 'LQR weight (Bryson): acceptable roll [rad].',
-                  (1e-4, 10.0), read_only=True),
+                (1e-4, 10.0), read_only=True),
     SettingSpec('bryson_steer', _W.steer, 'LQR weight (Bryson): acceptable steer [rad].',
-                  (1e-4, 10.0), read_only=True),
+                (1e-4, 10.0), read_only=True),
     SettingSpec('bryson_roll_rate', _W.roll_rate, 'LQR weight (Bryson): acceptable roll '
-                  'rate [rad/s].', (1e-4, 100.0), read_only=True),
+                'rate [rad/s].', (1e-4, 100.0), read_only=True),
     SettingSpec('bryson_steer_rate', _W.steer_rate, 'LQR weight (Bryson): acceptable steer '
-                  'rate [rad/s].', (1e-4, 100.0), read_only=True),
+                'rate [rad/s].', (1e-4, 100.0), read_only=True),
     SettingSpec('bryson_steer_torque', _W.steer_torque, 'LQR weight (Bryson): acceptable '
-                  'steer torque [N m].', (1e-4, 1000.0), read_only=True),
+                'steer torque [N m].', (1e-4, 1000.0), read_only=True),
     SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
-                  '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+                '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
 )
 _SPECS = {spec.name: spec for spec in SETTINGS}
 #: State entries the control law reads.

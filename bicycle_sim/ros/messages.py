@@ -10,11 +10,11 @@ packages, not an rclpy node.  Frame conversions come from
 import importlib
 
 from builtin_interfaces.msg import Time
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
-from geometry_msgs.msg import PoseStamped
-from nav_msgs.msg import Odometry
 from visualization_msgs.msg import Marker, MarkerArray
 
 from bicycle_sim.errors import RecordingError

@@ -54,9 +54,9 @@ Services
         fall or a failed integration) messages keep coming at ``publish_rate_hz`` with the frozen
         stamp, and commands received then start their timeout at the frozen time.
 
-Parameters: see :data:`bicycle_sim.interface.settings.SETTINGS` (also ``config/bicycle_sim.yaml``).  ``duration`` [s] stops
-the node after that much wall-clock time (0: run until SIGINT/SIGTERM), for ``DURATION=N make
-run``.
+Parameters: see :data:`bicycle_sim.interface.settings.SETTINGS` (also
+``config/bicycle_sim.yaml``).  ``duration`` [s] stops the node after that much wall-clock time
+(0: run until SIGINT/SIGTERM), for ``DURATION=N make run``.
 """
 
 import sys
@@ -290,7 +290,8 @@ class BicycleSimNode(Node):
         if self._recorder is None:
             self._topic_publishers[topic].publish(msg)
         else:
-            self._topic_publishers[topic].publish(self._recorder.write_message(topic, msg, clock_ns))
+            data = self._recorder.write_message(topic, msg, clock_ns)
+            self._topic_publishers[topic].publish(data)
 
     def _record_command(self, name, value, clock_ns):
         """Add a command to the recording (if any), as received, at the clock it took effect."""
