@@ -3,9 +3,9 @@
 Messages are published as the recorded CDR bytes (no decoding) on their recorded topics and
 types, with the offered QoS of the recording (reliability, durability, depth; what a file of
 another tool does not say comes from the topic table, :mod:`bicycle_sim.interface.topics`),
-spaced by their recorded log times divided by ``rate``.  With ``--clock``, /clock carries the recorded time
-(every message's log time, and at least every 10 ms of recorded time), so nodes with
-use_sim_time follow the recording.  ``--loop`` starts over at the end.
+spaced by their recorded log times divided by ``rate``.  With ``--clock``, /clock carries the
+recorded time (every message's log time, and at least every 10 ms of recorded time), so nodes
+with use_sim_time follow the recording.  ``--loop`` starts over at the end.
 """
 
 import threading
