@@ -118,8 +118,9 @@ def main(argv=None):
 
     costs = bench_costs(args.repeats)
     print('cost per call (best of %d):' % args.repeats)
-    print(f"  generated expressions of one derivative  {costs['expressions_us']:7.3f} us")
-    print(f"  whole derivative (Newton pitch, dependent speeds, projection)"
+    print('  generated expressions of one derivative  '
+          f"{costs['expressions_us']:7.3f} us")
+    print('  whole derivative (Newton pitch, dependent speeds, projection)'
           f"  {costs['derivative_us']:7.3f} us"
           f"  (+{costs['derivative_us'] - costs['expressions_us']:.3f} us)")
     print(f"  one RK4 step (4 derivatives + final pitch) {costs['step_us']:7.3f} us"
@@ -141,9 +142,9 @@ def main(argv=None):
               f"real-time factor {seed['real_time_factor']:7.0f}x  "
               f"({seed.get('n_rhs_evals', '?')} RHS evaluations)")
         ratio = seed['seconds'] / head['batch_s']
-        print(f"  ratio seed time / bicycle_sim time: {ratio:.2f} "
-              f"(bicycle_sim: fixed 1 ms RK4 steps, 40000 derivatives, exact constraints; "
-              f"seed: adaptive steps, Baumgarte-stabilised)")
+        print(f'  ratio seed time / bicycle_sim time: {ratio:.2f} '
+              '(bicycle_sim: fixed 1 ms RK4 steps, 40000 derivatives, exact constraints; '
+              'seed: adaptive steps, Baumgarte-stabilised)')
         # Physical agreement of the two at 10 s (roll and steer; the seed's x, y are wrong).
         final = dict(zip(seed['state_names'], seed['final_state']))
         q = head['final_q']
@@ -154,8 +155,8 @@ def main(argv=None):
     if not args.skip_startup:
         start = bench_startup()
         print('start-up (fresh process):')
-        print(f"  empty cache: derive, generate, compile and step  {start['cold_build_s']:.1f} s"
-              f"  (limit 60 s)")
+        print('  empty cache: derive, generate, compile and step  '
+              f"{start['cold_build_s']:.1f} s  (limit 60 s)")
         print(f"  warm cache: import + ready Simulator {start['warm_ready_s']:.3f} s, whole "
               f"process {start['warm_process_s']:.3f} s  (limit 1.5 s)")
     return 0

@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from bicycle_sim import Simulator, cli
+from bicycle_sim import cli, Simulator
 
 
 def test_simulate_summary_matches_the_simulator():

@@ -15,16 +15,16 @@ import shutil
 import signal
 import subprocess
 import sys
-import threading
 import time
+from types import SimpleNamespace
 
+from conftest import ros_environment, RosContext, wait_until
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE = 'bicycle_sim'
 EXCLUDE = {'.git', '.venv', '.cache', 'build', 'install', 'log', '.pytest_cache', '__pycache__',
            'runs'}
-DOMAIN_ID = 1 + (os.getpid() + 101) % 200
 
 
 def repo_files():
@@ -75,7 +75,7 @@ def test_install_tree_has_the_ros2_run_layout(install):
         assert (share / 'config' / 'bicycles' / name).is_file()
     site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
         'site-packages'
-    assert (site / PACKAGE / 'node.py').is_file()
+    assert (site / PACKAGE / 'ros' / 'node.py').is_file()
     # The script runs the venv's interpreter; colcon's hooks add exactly what the test sets.
     shebang = exe.read_text().splitlines()[0]
     assert shebang.startswith('#!')
@@ -85,76 +85,69 @@ def test_install_tree_has_the_ros2_run_layout(install):
     assert 'AMENT_PREFIX_PATH' in (share / 'hook' / 'ament_prefix_path.dsv').read_text()
 
 
-def test_ros2_run_resolution_starts_publishes_and_stops_on_sigint(install, monkeypatch):
+@pytest.fixture(scope='module')
+def ros2_run(install):
+    """Resolve the executable as ros2 run does, run it until it publishes, stop it (SIGINT)."""
     from ament_index_python.packages import get_package_prefix, get_package_share_directory
     prefix = install / PACKAGE
-    monkeypatch.setenv('AMENT_PREFIX_PATH', str(prefix))
-    found = Path(get_package_prefix(PACKAGE))
-    assert found == prefix
-    assert Path(get_package_share_directory(PACKAGE)) == prefix / 'share' / PACKAGE
+    with pytest.MonkeyPatch.context() as monkeypatch:
+        monkeypatch.setenv('AMENT_PREFIX_PATH', str(prefix))
+        found = Path(get_package_prefix(PACKAGE))
+        share = Path(get_package_share_directory(PACKAGE))
     exe = found / 'lib' / PACKAGE / 'bicycle_sim_node'    # what ros2 run executes
     site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
         'site-packages'
-    env = dict(os.environ)
-    env.update(AMENT_PREFIX_PATH=str(prefix),
-               PYTHONPATH=os.pathsep.join([str(site)] + [p for p in
-                                           env.get('PYTHONPATH', '').split(os.pathsep) if p]),
-               ROS_DOMAIN_ID=str(DOMAIN_ID), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
-               PYTHONUNBUFFERED='1')
+    path = [str(site)] + [p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p]
+    env = ros_environment(AMENT_PREFIX_PATH=str(prefix), PYTHONPATH=os.pathsep.join(path))
     # The built package, not the source tree, is what that environment imports.
     where = subprocess.run([sys.executable, '-c',
                             'import bicycle_sim.ros.node as n; print(n.__file__)'],
                            env=env, capture_output=True, text=True, cwd=install, timeout=60)
-    assert Path(where.stdout.strip()).is_relative_to(site), where.stdout + where.stderr
 
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-    from rclpy.signals import SignalHandlerOptions
     from sensor_msgs.msg import JointState
-
-    context = Context()
-    rclpy.init(context=context, domain_id=DOMAIN_ID,
-               signal_handler_options=SignalHandlerOptions.NO)
-    node = rclpy.create_node('colcon_probe', context=context)
+    ros = RosContext('colcon_probe')
     received = []
-    node.create_subscription(JointState, 'joint_states', received.append, 10)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-
-    def spin():
-        try:
-            executor.spin()
-        except (ExternalShutdownException, KeyboardInterrupt):
-            pass
-    thread = threading.Thread(target=spin, daemon=True)
-    thread.start()
+    ros.node.create_subscription(JointState, 'joint_states', received.append, 10)
     log = install / 'node.log'
+    code = elapsed = None
     with open(log, 'wb') as out:
         proc = subprocess.Popen([str(exe), '--ros-args', '-p', 'duration:=60.0'], env=env,
                                 stdout=out, stderr=subprocess.STDOUT, cwd=install)
         try:
-            deadline = time.monotonic() + 60
-            while not received and time.monotonic() < deadline and proc.poll() is None:
-                time.sleep(0.05)
-            assert received, log.read_text()
-            assert list(received[-1].name) == ['rear_wheel_joint', 'steer_joint',
-                                               'front_wheel_joint']
-            t0 = time.monotonic()
-            proc.send_signal(signal.SIGINT)
-            code = proc.wait(10)
-            elapsed = time.monotonic() - t0
+            wait_until(lambda: received or proc.poll() is not None, 60.0, 'joint_states')
+            if received:
+                t0 = time.monotonic()
+                proc.send_signal(signal.SIGINT)
+                code = proc.wait(10)
+                elapsed = time.monotonic() - t0
         finally:
             if proc.poll() is None:
                 proc.kill()
                 proc.wait()
-            executor.shutdown(timeout_sec=1.0)
-            node.destroy_node()
-            rclpy.try_shutdown(context=context)
-            thread.join(timeout=2.0)
-    text = log.read_text()
-    assert code == 0, text
-    assert elapsed < 1.0
+            ros.close()
+    return SimpleNamespace(prefix=prefix, found=found, share=share, site=site, where=where,
+                           received=list(received), code=code, elapsed=elapsed,
+                           log=log.read_text())
+
+
+def test_ros2_run_resolution_starts_publishes_and_stops_on_sigint(ros2_run):
+    run = ros2_run
+    prefix = run.prefix
+    assert run.found == prefix
+    assert run.share == prefix / 'share' / PACKAGE
+    assert Path(run.where.stdout.strip()).is_relative_to(run.site), \
+        run.where.stdout + run.where.stderr
+    assert run.received, run.log
+    assert list(run.received[-1].name) == ['rear_wheel_joint', 'steer_joint',
+                                           'front_wheel_joint']
+    text = run.log
+    assert run.code == 0, text
     assert 'Traceback' not in text
     # The bicycle file came from the install's share directory (found via AMENT_PREFIX_PATH).
     assert str(prefix / 'share' / PACKAGE / 'config' / 'bicycles' / 'benchmark.yaml') in text
+
+
+@pytest.mark.timing
+def test_ros2_run_node_stops_within_a_second_of_sigint(ros2_run):
+    assert ros2_run.received, ros2_run.log
+    assert ros2_run.elapsed < 1.0, ros2_run.log

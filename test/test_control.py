@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from scipy.linalg import expm
 
-from bicycle_sim import IntegrationError, Simulator, control
+from bicycle_sim import control, IntegrationError, Simulator
 from bicycle_sim.dynamics.parameters import default_parameter_file
 
 SPEEDS = (2.0, 3.0, 8.0)        # weave-unstable, weave-unstable, capsize-unstable

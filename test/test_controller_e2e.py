@@ -1,6 +1,6 @@
 """End to end: the simulator node and the balance controller as separate processes over DDS.
 
-Each scenario runs in its own namespace on a ROS domain chosen for this test run, with
+Each scenario runs in its own namespace on this test run's ROS domain (conftest.py), with
 discovery limited to localhost.  The simulator runs at ``REAL_TIME_FACTOR`` times real time
 (the controller needs no clock: it reacts to every ``state`` message and integrates with their
 stamps).  Controlled runs: start both nodes, pause the simulator, wait until the controller
@@ -20,13 +20,12 @@ import sys
 import threading
 import time
 
+from conftest import ros_environment
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
 
-from rclpy.executors import SingleThreadedExecutor  # noqa: E402
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from rclpy.signals import SignalHandlerOptions  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
 from std_msgs.msg import Bool, Float64  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
@@ -37,34 +36,7 @@ SPEEDS = (2.0, 3.0, 8.0)
 REAL_TIME_FACTOR = 3.0
 RUN = 30.0                       # s of simulation time
 ROLL_BOUND = math.radians(5.0)
-DOMAIN_ID = 1 + os.getpid() % 100   # Fast DDS: 0..232 valid; keep clear of the default 0
 STARTUP_TIMEOUT = 30.0           # s (wall) for a node to come up
-
-
-@pytest.fixture(scope='module')
-def ros():
-    """An rclpy context on this run's domain with an observer node spinning in a thread."""
-    saved = {k: os.environ.get(k) for k in ('ROS_DOMAIN_ID', 'ROS_AUTOMATIC_DISCOVERY_RANGE')}
-    os.environ['ROS_DOMAIN_ID'] = str(DOMAIN_ID)
-    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
-    context = rclpy.context.Context()
-    rclpy.init(context=context, domain_id=DOMAIN_ID,
-               signal_handler_options=SignalHandlerOptions.NO)
-    node = rclpy.create_node('e2e_observer', context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    thread = threading.Thread(target=executor.spin, daemon=True)
-    thread.start()
-    yield node
-    executor.shutdown()
-    node.destroy_node()
-    rclpy.try_shutdown(context=context)
-    thread.join(timeout=5.0)
-    for key, value in saved.items():
-        if value is None:
-            os.environ.pop(key, None)
-        else:
-            os.environ[key] = value
 
 
 class Recorder:
@@ -142,8 +114,7 @@ class Processes:
         args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={namespace}']
         for key, value in parameters.items():
             args += ['-p', f'{key}:={value}']
-        env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN_ID),
-                   ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+        env = ros_environment()
         log = open(self.directory / f'{name}.log', 'w')
         self.children.append((name, subprocess.Popen(args, env=env, stdout=log,
                                                      stderr=subprocess.STDOUT), log))
@@ -166,14 +137,27 @@ class Processes:
                          for name, child, _ in self.children)
 
 
+def poll(condition, timeout, lock):
+    """Wait until ``condition()`` (called holding ``lock``) is true: True, or False at the
+    timeout (a fail-safe: the assertions that follow say what is missing)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        with lock:
+            if condition():
+                return True
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(0.02)
+
+
 def _namespace(kind, speed):
     return f'/e2e_{os.getpid()}_{kind}_{int(round(10 * speed))}'
 
 
 @pytest.mark.parametrize('speed', SPEEDS)
-def test_controller_keeps_the_bicycle_upright_over_dds(ros, tmp_path, speed):
+def test_controller_keeps_the_bicycle_upright_over_dds(ros_node, tmp_path, speed):
     namespace = _namespace('controlled', speed)
-    recorder = Recorder(ros, namespace)
+    recorder = Recorder(ros_node, namespace)
     processes = Processes(tmp_path)
     try:
         processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
@@ -221,9 +205,9 @@ def test_controller_keeps_the_bicycle_upright_over_dds(ros, tmp_path, speed):
 
 
 @pytest.mark.parametrize('speed', SPEEDS)
-def test_without_the_controller_the_bicycle_falls(ros, tmp_path, speed):
+def test_without_the_controller_the_bicycle_falls(ros_node, tmp_path, speed):
     namespace = _namespace('uncontrolled', speed)
-    recorder = Recorder(ros, namespace)
+    recorder = Recorder(ros_node, namespace)
     processes = Processes(tmp_path)
     try:
         processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
@@ -251,13 +235,13 @@ def _state_message(names_values):
     return msg
 
 
-def test_controller_publishes_zero_torques_when_the_state_stops(ros, tmp_path):
+def test_controller_publishes_zero_torques_when_the_state_stops(ros_node, tmp_path):
     namespace = _namespace('timeout', 0.0)
-    recorder = Recorder(ros, namespace)
+    recorder = Recorder(ros_node, namespace)
     rear = []
-    rear_sub = ros.create_subscription(Float64, f'{namespace}/rear_wheel_torque',
-                                       lambda msg: rear.append(msg.data), 100)
-    publisher = ros.create_publisher(JointState, f'{namespace}/state', 10)
+    rear_sub = ros_node.create_subscription(Float64, f'{namespace}/rear_wheel_torque',
+                                            lambda msg: rear.append(msg.data), 100)
+    publisher = ros_node.create_publisher(JointState, f'{namespace}/state', 10)
     processes = Processes(tmp_path)
     try:
         processes.start('balance_controller', 'bicycle_sim.ros.controller_node', namespace,
@@ -278,20 +262,25 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros, tmp_path):
             msg.header.stamp.nanosec = 10_000_000 * k
             publisher.publish(msg)
             time.sleep(0.01)
+        # The answers to the last messages may still be on their way (fail-safe deadline).
+        poll(lambda: any(v != 0.0 for v in recorder.steer_commands[before:]), 5.0,
+             recorder.lock)
         with recorder.lock:
             answers = [v for v in recorder.steer_commands[before:] if v != 0.0]
         assert answers, processes.logs()
         # Steer into the lean: right, which is negative in ROS (positive steers left).
         assert all(v < 0.0 for v in answers)
-        time.sleep(0.6)
+        # The states stopped: after state_timeout, zero torques (fail-safe deadline).
+        poll(lambda: recorder.steer_commands[-3:] == [0.0, 0.0, 0.0]
+             and rear[-3:] == [0.0, 0.0, 0.0], 5.0, recorder.lock)
         with recorder.lock:
             tail = recorder.steer_commands[-3:]
         assert tail == [0.0, 0.0, 0.0]
         assert rear[-3:] == [0.0, 0.0, 0.0]
     finally:
         processes.stop()
-        ros.destroy_subscription(rear_sub)
-        ros.destroy_publisher(publisher)
+        ros_node.destroy_subscription(rear_sub)
+        ros_node.destroy_publisher(publisher)
         recorder.close()
     logs = processes.logs()
     assert logs.count('waiting for state messages; publishing zero torques') == 1
@@ -300,14 +289,14 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros, tmp_path):
         'torques' in logs
 
 
-def test_parameters_have_descriptors_ranges_and_validation(ros):
+def test_parameters_have_descriptors_ranges_and_validation(ros_node):
     from rcl_interfaces.msg import ParameterType
     from rclpy.parameter import Parameter
 
     from bicycle_sim.ros import controller_node
-    node = controller_node.BalanceControllerNode(context=ros.context)
+    node = controller_node.BalanceControllerNode(context=ros_node.context)
     try:
-        for spec in controller_node.PARAMETERS:
+        for spec in controller_node.SETTINGS:
             descriptor = node.describe_parameter(spec.name)
             assert descriptor.description == spec.description and '[' in spec.description \
                 or spec.name == 'bicycle'

@@ -1,7 +1,7 @@
 """Tests of the bicycle_sim node: the installed executable, started as a separate process.
 
-A test node in this process (its own rclpy context, on a domain id derived from the pid, with
-discovery limited to localhost) talks to it over DDS.  One node process serves most tests
+A test node in this process (a ``Probe`` of conftest.py: its own rclpy context on this run's
+domain, discovery limited to localhost) talks to it over DDS.  One node process serves most tests
 (module fixture ``bike``); each test that changes a parameter restores it.  Tests that need a
 known state pause the bicycle, reset it, and compare what the node publishes with the
 ``Simulator`` core run here on the same input: the node's stamps are its simulation clock, so
@@ -9,243 +9,38 @@ the step count of every sample is known exactly and the comparison can be tight.
 
 Tolerances: rates within 5 % of publish_rate_hz (the issue's bound); the node and the core
 run the same compiled model with the same step, so states agree to 1e-9 (rounding only).
+
+Tests wait for what they check (messages, the simulation clock, a log line), never a fixed
+time; the ones that bound wall-clock time (rates, shutdown latency) are marked ``timing``.
 """
 
 import math
-import os
 from pathlib import Path
 import re
-import shutil
 import signal
 import subprocess
-import sys
-import threading
 import time
 
+from conftest import node_executable, NodeProcess, Probe, ros_environment, stamp
 import numpy as np
 import pytest
 import yaml
 
 rclpy = pytest.importorskip('rclpy')
 
-from diagnostic_msgs.msg import DiagnosticArray  # noqa: E402
-from geometry_msgs.msg import PoseStamped  # noqa: E402
-from nav_msgs.msg import Odometry  # noqa: E402
-from rcl_interfaces.msg import ParameterType  # noqa: E402
-from rclpy.context import Context  # noqa: E402
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor  # noqa: E402
-from rclpy.parameter import Parameter  # noqa: E402
-from rclpy.parameter_client import AsyncParameterClient  # noqa: E402
+from rcl_interfaces.msg import ParameterType  # noqa: E402, I100
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
-from rclpy.signals import SignalHandlerOptions  # noqa: E402
-from rosgraph_msgs.msg import Clock  # noqa: E402
-from sensor_msgs.msg import JointState  # noqa: E402
-from std_msgs.msg import Bool, Float64  # noqa: E402
-from std_srvs.srv import SetBool, Trigger  # noqa: E402
-from visualization_msgs.msg import Marker, MarkerArray  # noqa: E402
+from std_msgs.msg import Bool  # noqa: E402
+from visualization_msgs.msg import Marker  # noqa: E402
 
 from bicycle_sim import Simulator  # noqa: E402
 from bicycle_sim.dynamics.parameters import bicycle_file  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
-DOMAIN_ID = 1 + os.getpid() % 200
 RATE = 1000
 PUBLISH = 100.0
-TOPICS = {'joint_states': JointState, 'state': JointState, 'pose': PoseStamped,
-          'odom': Odometry, 'markers': MarkerArray, '/clock': Clock,
-          'diagnostics': DiagnosticArray}
 STATE_NAMES = ['x', 'y', 'yaw', 'roll', 'pitch', 'rear_wheel', 'steer', 'front_wheel']
 JOINTS = ['rear_wheel_joint', 'steer_joint', 'front_wheel_joint']
-
-
-def node_executable():
-    """The installed console script (the venv's, else the one on PATH)."""
-    path = (shutil.which('bicycle_sim_node', path=str(Path(sys.prefix) / 'bin'))
-            or shutil.which('bicycle_sim_node'))
-    if path is None:
-        pytest.skip('bicycle_sim_node is not installed (pip install -e .)')
-    return path
-
-
-def node_environment():
-    env = dict(os.environ)
-    env.update(ROS_DOMAIN_ID=str(DOMAIN_ID), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
-               RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')
-    return env
-
-
-def stamp(msg):
-    """Header stamp [s] of a message (a MarkerArray: of its first marker; a Clock: clock)."""
-    if isinstance(msg, MarkerArray):
-        msg = msg.markers[0]
-    t = msg.clock if isinstance(msg, Clock) else msg.header.stamp
-    return t.sec + 1e-9 * t.nanosec
-
-
-class NodeProcess:
-    """The node as a subprocess; its log (stderr and stdout) goes to a file."""
-
-    def __init__(self, log_path, *params, args=()):
-        self.log_path = Path(log_path)
-        self._log = open(self.log_path, 'wb')
-        cmd = [node_executable(), *args, '--ros-args']
-        for name, value in params:
-            cmd += ['-p', f'{name}:={value}']
-        self.proc = subprocess.Popen(cmd, stdout=self._log, stderr=subprocess.STDOUT,
-                                     env=node_environment())
-
-    def log(self):
-        if not self._log.closed:
-            self._log.flush()
-        return self.log_path.read_text(errors='replace')
-
-    def stop(self, sig=signal.SIGINT, timeout=10.0):
-        """Send ``sig``; return (exit code, seconds until exit)."""
-        if self.proc.poll() is not None:
-            return self.proc.returncode, 0.0
-        t0 = time.monotonic()
-        self.proc.send_signal(sig)
-        try:
-            code = self.proc.wait(timeout)
-        except subprocess.TimeoutExpired:
-            self.proc.kill()
-            code = self.proc.wait()
-        self._log.close()
-        return code, time.monotonic() - t0
-
-
-class Probe:
-    """A test node: records every message of TOPICS with its arrival time."""
-
-    def __init__(self, namespace=''):
-        self.context = Context()
-        rclpy.init(context=self.context, domain_id=DOMAIN_ID,
-                   signal_handler_options=SignalHandlerOptions.NO)
-        self.node = rclpy.create_node(f'probe_{os.getpid()}', context=self.context)
-        self.ns = namespace
-        self.lock = threading.Lock()
-        self.messages = {topic: [] for topic in TOPICS}
-        for topic, kind in TOPICS.items():
-            self.node.create_subscription(
-                kind, self._name(topic),
-                lambda msg, topic=topic: self._record(topic, msg), QoSProfile(depth=100))
-        self.fallen = []
-        self.node.create_subscription(
-            Bool, self._name('fallen'), lambda msg: self._record_fallen(msg),
-            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
-        self.commands = {name: self.node.create_publisher(Float64, self._name(name), 10)
-                         for name in ('steer_torque', 'rear_wheel_torque', 'roll_torque')}
-        self.reset_client = self.node.create_client(Trigger, self._name('reset'))
-        self.pause_client = self.node.create_client(SetBool, self._name('pause'))
-        self.params = AsyncParameterClient(self.node, self._name('bicycle_sim'))
-        self.executor = SingleThreadedExecutor(context=self.context)
-        self.executor.add_node(self.node)
-        self.thread = threading.Thread(target=self._spin, daemon=True)
-        self.thread.start()
-
-    def _name(self, name):
-        return name if name.startswith('/') or not self.ns else f'{self.ns}/{name}'
-
-    def _spin(self):
-        try:
-            self.executor.spin()
-        except (ExternalShutdownException, KeyboardInterrupt):
-            pass
-
-    def _record(self, topic, msg):
-        with self.lock:
-            self.messages[topic].append((time.monotonic(), msg))
-
-    def _record_fallen(self, msg):
-        with self.lock:
-            self.fallen.append(msg.data)
-
-    def close(self):
-        self.executor.shutdown(timeout_sec=1.0)
-        self.thread.join(timeout=2.0)
-        self.node.destroy_node()
-        rclpy.try_shutdown(context=self.context)
-
-    # -- helpers -----------------------------------------------------------------------
-
-    def clear(self):
-        with self.lock:
-            for messages in self.messages.values():
-                messages.clear()
-
-    def since(self, topic, t0):
-        with self.lock:
-            return [(t, m) for t, m in self.messages[topic] if t >= t0]
-
-    def latest(self, topic):
-        with self.lock:
-            return self.messages[topic][-1][1] if self.messages[topic] else None
-
-    def wait_for(self, predicate, timeout=10.0, what='condition'):
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            value = predicate()
-            if value:
-                return value
-            time.sleep(0.01)
-        raise AssertionError(f'timed out after {timeout} s waiting for {what}')
-
-    def wait_ready(self, timeout=60.0):
-        """Wait until the node is up: messages arrive and its services answer."""
-        self.wait_for(lambda: self.latest('state') is not None, timeout, 'the first state')
-        assert self.reset_client.wait_for_service(timeout_sec=timeout)
-        assert self.pause_client.wait_for_service(timeout_sec=timeout)
-        assert self.params.wait_for_services(timeout_sec=timeout)
-        for pub in self.commands.values():
-            self.wait_for(lambda pub=pub: pub.get_subscription_count() > 0, timeout,
-                          'the command subscriptions')
-
-    def result(self, future, timeout=10.0):
-        done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
-        assert done.wait(timeout), 'no response'
-        return future.result()
-
-    def pause(self, on):
-        res = self.result(self.pause_client.call_async(SetBool.Request(data=on)))
-        assert res.success, res.message
-        return float(re.search(r'clock ([0-9.]+) s', res.message).group(1))
-
-    def reset(self):
-        res = self.result(self.reset_client.call_async(Trigger.Request()))
-        assert res.success, res.message
-        return res
-
-    def set_parameters(self, **values):
-        params = [Parameter(name, value=value) for name, value in values.items()]
-        return self.result(self.params.set_parameters(params)).results
-
-    def set_ok(self, **values):
-        for name, result in zip(values, self.set_parameters(**values)):
-            assert result.successful, f'{name}: {result.reason}'
-
-    def publish(self, name, value):
-        self.commands[name].publish(Float64(data=float(value)))
-
-    def fresh_state(self, after_clock=None, timeout=5.0):
-        """Wait for a state message published after now (and stamped >= after_clock)."""
-        t0 = time.monotonic()
-
-        def ready():
-            for _, msg in self.since('state', t0):
-                if after_clock is None or stamp(msg) >= after_clock - 1e-9:
-                    return msg
-            return None
-        return self.wait_for(ready, timeout, 'a fresh state')
-
-    def restart(self, **params):
-        """Pause, set parameters, reset; return the frozen clock [s] (the new episode start)."""
-        clock = self.pause(True)
-        if params:
-            self.set_ok(**params)
-        self.reset()
-        return clock
 
 
 DEFAULTS = dict(initial_speed=4.6, initial_roll=0.0, initial_roll_rate=0.5, initial_steer=0.0,
@@ -356,7 +151,7 @@ def wait_for_steps(probe, t_start, t_clock0, steps, topics=('state', 'joint_stat
 # tests that need no running node
 
 def test_config_file_holds_every_default():
-    from bicycle_sim.ros.node import PARAMETERS
+    from bicycle_sim.interface.settings import SETTINGS as PARAMETERS
     data = yaml.safe_load((REPO / 'config' / 'bicycle_sim.yaml').read_text())
     (key, section), = data.items()
     assert key.endswith('bicycle_sim')
@@ -374,7 +169,7 @@ def test_invalid_bicycle_file_exits_non_zero_with_the_message(tmp_path):
     bad = tmp_path / 'bad.yaml'
     bad.write_text('parameterisation: benchmark\nparameters:\n  w: -1.0\n')
     res = subprocess.run([node_executable(), '--ros-args', '-p', f'bicycle:={bad}'],
-                         capture_output=True, text=True, timeout=60, env=node_environment())
+                         capture_output=True, text=True, timeout=60, env=ros_environment())
     out = res.stdout + res.stderr
     assert res.returncode != 0
     assert 'Traceback' not in out
@@ -388,7 +183,7 @@ def test_invalid_bicycle_file_exits_non_zero_with_the_message(tmp_path):
 ])
 def test_invalid_startup_parameters_exit_non_zero(param, words):
     res = subprocess.run([node_executable(), '--ros-args', '-p', param], capture_output=True,
-                         text=True, timeout=60, env=node_environment())
+                         text=True, timeout=60, env=ros_environment())
     assert res.returncode != 0
     assert words in res.stdout + res.stderr
     assert 'Traceback' not in res.stdout + res.stderr
@@ -397,9 +192,11 @@ def test_invalid_startup_parameters_exit_non_zero(param, words):
 # ------------------------------------------------------------------------------------------
 # the running node
 
+@pytest.mark.timing
 def test_publication_rates_within_5_percent(bike):
     t0 = time.monotonic()
-    time.sleep(3.0)
+    for topic in ('joint_states', 'state', 'pose', 'odom', 'markers', '/clock'):
+        bike.wait_past(topic, t0 + 3.0)
     for topic in ('joint_states', 'state', 'pose', 'odom', 'markers', '/clock'):
         samples = bike.since(topic, t0 + 0.5)
         assert arrival_rate(samples) == pytest.approx(PUBLISH, rel=0.05), topic
@@ -423,9 +220,7 @@ def test_joint_names_units_and_signs(bike, core):
     assert js.velocity[0] == pytest.approx(4.6 / rr, rel=0.05)
     assert js.velocity[2] == pytest.approx(4.6 / rf, rel=0.05)
     # Positions in rad: their change over 0.1 s matches the velocity.
-    t0 = time.monotonic()
-    time.sleep(0.3)
-    samples = [m for _, m in bike.since('joint_states', t0)]
+    samples = [m for _, m in bike.wait_for_messages('joint_states', 11)]
     a, b = samples[0], samples[10]
     dt = stamp(b) - stamp(a)
     assert dt == pytest.approx(0.1, abs=1e-9)
@@ -443,7 +238,7 @@ def test_pose_advances_at_the_initial_speed_as_the_core_predicts(bike, core, res
                             initial_y=-2.0)
     t_start = time.monotonic()
     bike.pause(False)
-    time.sleep(1.2)
+    wait_for_steps(bike, t_start, t_clock0, 1000, topics=('pose', 'odom'))
     samples = [(k, m) for k, m in episode_samples(bike, t_start, 'pose', t_clock0) if k > 0]
     odoms = [(k, m) for k, m in episode_samples(bike, t_start, 'odom', t_clock0) if k > 0]
     assert len(samples) > 50
@@ -479,7 +274,7 @@ def test_steer_torque_pulse_response_matches_the_core(bike, core, restore):
     cmd, pulse = 2.0, 0.1
     t_clock0 = bike.restart(initial_roll_rate=0.0, command_timeout=pulse)
     bike.publish('steer_torque', cmd)
-    time.sleep(0.3)       # delivered (reliable, localhost) before the bicycle runs
+    bike.delivered('steer_torque')       # received (reliable) before the bicycle runs
     t_start = time.monotonic()
     bike.pause(False)
     wait_for_steps(bike, t_start, t_clock0, 1200)
@@ -510,7 +305,7 @@ def test_command_timeout_and_rear_wheel_drive(bike, core, restore):
     t_clock0 = bike.restart(initial_roll_rate=0.0, command_timeout=0.2)
     t_start = time.monotonic()
     bike.pause(False)
-    time.sleep(0.2)
+    wait_for_steps(bike, t_start, t_clock0, 200, topics=('joint_states',))
     bike.publish('rear_wheel_torque', 5.0)
     # until the command has come and gone: 0.2 s of timeout after it arrived
     bike.wait_for(lambda: any(m.effort[0] != 0.0 for _, m in
@@ -544,10 +339,10 @@ def test_nan_and_infinite_torques_are_dropped(bike, restore):
     bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 1.5, 5.0, 'effort 1.5')
     for bad in (math.nan, math.inf, -math.inf):
         bike.publish('steer_torque', bad)
-    time.sleep(0.3)
-    t0 = time.monotonic()
-    time.sleep(0.2)
-    samples = bike.since('joint_states', t0)
+    bike.delivered('steer_torque')
+    bike.wait_for(lambda: 'non-finite steer_torque' in bike.process.log(), 5.0,
+                  'the non-finite commands in the log')
+    samples = bike.wait_for_messages('joint_states', 20)
     assert samples and all(m.effort[1] == 1.5 for _, m in samples)
     assert all(math.isfinite(v) for _, m in samples for v in m.position)
     assert 'non-finite steer_torque' in bike.process.log()
@@ -573,16 +368,13 @@ def test_reset_and_pause_services(bike, restore):
     # Reset: back to the initial conditions (ROS signs), the clock does not go back.
     frozen = bike.pause(True)
     bike.reset()
-    time.sleep(0.1)
-    m = bike.fresh_state()
+    m = bike.wait_for(lambda: reset_state(bike, (3.0, 1.0, -0.5)), 5.0, 'the reset state')
     assert stamp(m) == pytest.approx(frozen, abs=1e-6) and stamp(m) >= clock0
     named = dict(zip(m.name, m.position))
     assert (named['x'], named['y'], named['yaw']) == pytest.approx((3.0, 1.0, -0.5), abs=1e-12)
-    # Paused: messages keep coming at the publication rate, with a frozen stamp and state.
-    t0 = time.monotonic()
-    time.sleep(1.0)
-    samples = bike.since('state', t0)
-    assert len(samples) == pytest.approx(PUBLISH, rel=0.1)
+    # Paused: messages keep coming (test_paused_node_publishes_at_the_publication_rate: at
+    # the publication rate), with a frozen stamp and state.
+    samples = bike.wait_for_messages('state', round(PUBLISH / 2))
     assert {stamp(s) for _, s in samples} == {stamp(m)}
     assert all(list(s.position) == list(m.position) for _, s in samples)
     # Resumed: it moves on from there.
@@ -593,8 +385,28 @@ def test_reset_and_pause_services(bike, restore):
     assert dict(zip(later.name, later.position))['x'] > 3.0
 
 
+def reset_state(probe, xy_yaw):
+    """The latest state if its x, y, yaw are ``xy_yaw`` (to 1e-9), else None."""
+    m = probe.latest('state')
+    named = dict(zip(m.name, m.position))
+    if all(abs(named[k] - v) < 1e-9 for k, v in zip(('x', 'y', 'yaw'), xy_yaw)):
+        return m
+    return None
+
+
+@pytest.mark.timing
+def test_paused_node_publishes_at_the_publication_rate(bike, restore):
+    """Paused, the node publishes its frozen state at publish_rate_hz (wall clock)."""
+    bike.pause(True)
+    bike.fresh_state()
+    t0 = time.monotonic()
+    bike.wait_past('state', t0 + 1.0)
+    samples = [(t, s) for t, s in bike.since('state', t0) if t < t0 + 1.0]
+    assert len(samples) == pytest.approx(PUBLISH, rel=0.1)
+
+
 def test_parameters_are_described_and_bad_updates_refused(bike):
-    from bicycle_sim.ros.node import PARAMETERS
+    from bicycle_sim.interface.settings import SETTINGS as PARAMETERS
     names = [spec.name for spec in PARAMETERS]
     descriptors = bike.result(bike.params.describe_parameters(names)).descriptors
     for spec, d in zip(PARAMETERS, descriptors):
@@ -621,14 +433,31 @@ def test_parameters_are_described_and_bad_updates_refused(bike):
         (result,) = bike.set_parameters(**{name: value})
         assert not result.successful, name
         assert words in result.reason, (name, result.reason)
-    # Nothing changed, and a valid update is taken live: 50 Hz publications.
+
+
+@pytest.mark.timing
+def test_a_valid_publish_rate_update_is_taken_live(bike):
+    """A valid publish_rate_hz update is taken live: 50 Hz publications."""
     t0 = time.monotonic()
     bike.set_ok(publish_rate_hz=50.0)
     try:
-        time.sleep(2.0)
+        bike.wait_past('state', t0 + 2.0)
         assert arrival_rate(bike.since('state', t0 + 0.5)) == pytest.approx(50, rel=0.05)
     finally:
         bike.set_ok(publish_rate_hz=100.0)
+
+
+def settled_state(probe, timeout=5.0):
+    """Wait for the simulation to stand still: a state stamped like the one before it."""
+    t0 = time.monotonic()
+
+    def settled():
+        states = [m for _, m in probe.since('state', t0)]
+        for a, b in zip(states, states[1:]):
+            if stamp(a) == stamp(b):
+                return b
+        return None
+    return probe.wait_for(settled, timeout, 'the state to stop changing')
 
 
 def test_fall_with_on_fall_stop(bike, restore):
@@ -637,12 +466,10 @@ def test_fall_with_on_fall_stop(bike, restore):
         bike.fallen.clear()
     bike.pause(False)
     bike.wait_for(lambda: True in bike.fallen, 5.0, 'fallen = true')
-    time.sleep(0.2)
-    frozen = bike.fresh_state()
+    frozen = settled_state(bike)
     roll = dict(zip(frozen.name, frozen.position))['roll']
     assert math.pi / 4 < roll < math.pi / 4 + 0.05
-    time.sleep(0.3)
-    later = bike.fresh_state()
+    later = bike.wait_for_messages('state', 30)[-1][1]
     assert stamp(later) == stamp(frozen) and list(later.position) == list(frozen.position)
     log = bike.process.log()
     match = re.search(r'fell at t = [0-9.]+ s .*roll = ([0-9.]+) rad.*on_fall=stop', log)
@@ -674,20 +501,19 @@ def test_fall_with_on_fall_reset(bike, restore):
 
 def test_roll_torque_sign_and_a_failed_integration_stops_until_reset(bike, restore):
     """+200 N m roll torque (about x forward: leans right) until the model cannot go on."""
-    bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0, fall_angle=1.55,
-                 command_timeout=0.0)
+    t_clock0 = bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0,
+                            fall_angle=1.55, command_timeout=0.0)
     bike.publish('roll_torque', 200.0)
-    time.sleep(0.3)
+    bike.delivered('roll_torque')
     t0 = time.monotonic()
     bike.pause(False)
     bike.wait_for(lambda: 'integration failed' in bike.process.log(), 10.0,
                   'the integration failure')
-    rolls = [dict(zip(m.name, m.position))['roll'] for _, m in bike.since('state', t0)]
+    rolls = [dict(zip(m.name, m.position))['roll'] for _, m in bike.since('state', t0)
+             if stamp(m) > t_clock0 + 1e-9]          # since the bicycle runs again
     assert rolls[5] > 0.3               # leans right first
-    time.sleep(0.2)
-    frozen = bike.fresh_state()
-    time.sleep(0.2)
-    later = bike.fresh_state()
+    frozen = settled_state(bike)
+    later = bike.wait_for_messages('state', 20)[-1][1]
     assert stamp(later) == stamp(frozen)   # stopped
     assert all(math.isfinite(v) for v in later.position)
     bike.wait_for(lambda: {kv.key: kv.value for kv in bike.latest('diagnostics').status[0]
@@ -696,10 +522,11 @@ def test_roll_torque_sign_and_a_failed_integration_stops_until_reset(bike, resto
     bike.wait_for(lambda: stamp(bike.fresh_state()) > stamp(later), 3.0, 'running again')
 
 
+@pytest.mark.timing
 def test_as_fast_as_possible(bike, restore):
     bike.set_ok(real_time_factor=0.0)
     t0 = time.monotonic()
-    time.sleep(1.5)
+    bike.wait_past('/clock', t0 + 1.5)
     clocks = bike.since('/clock', t0 + 0.3)
     (ta, a), (tb, b) = clocks[0], clocks[-1]
     sim = (b.clock.sec - a.clock.sec) + 1e-9 * (b.clock.nanosec - a.clock.nanosec)
@@ -745,17 +572,34 @@ def test_diagnostics_report_the_loop_statistics(bike):
     assert int(values['steps']) > 0
 
 
-@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM])
-def test_clean_shutdown_on_signal(tmp_path, core, sig):
-    node = NodeProcess(tmp_path / 'node.log', ('duration', '30.0'))
-    deadline = time.monotonic() + 60
-    while 'publishing at' not in node.log() and time.monotonic() < deadline:
+@pytest.fixture(scope='module', params=[signal.SIGINT, signal.SIGTERM],
+                ids=['SIGINT', 'SIGTERM'])
+def shutdown(request, tmp_path_factory, core):
+    """A node (in a namespace of its own) stopped by the signal: (exit code, seconds, log)."""
+    sig = request.param
+    namespace = f'/shutdown_{sig.name.lower()}'
+    log = tmp_path_factory.mktemp('shutdown') / 'node.log'
+    node = NodeProcess(log, ('duration', '30.0'), ros_args=('-r', f'__ns:={namespace}'))
+    probe = Probe(namespace)
+    try:
+        # Spinning: it answers a parameter request.
+        assert probe.params.wait_for_services(timeout_sec=60.0), node.log()
+        probe.result(probe.params.get_parameters(['duration']), timeout=30.0)
         assert node.proc.poll() is None, node.log()
-        time.sleep(0.05)
-    time.sleep(0.5)
-    code, elapsed = node.stop(sig)
-    log = node.log()
+    finally:
+        probe.close()
+        code, elapsed = node.stop(sig)
+    return code, elapsed, node.log()
+
+
+def test_clean_shutdown_on_signal(shutdown):
+    code, _, log = shutdown
     assert code == 0, log
-    assert elapsed < 1.0
     assert 'Traceback' not in log
     assert 'loop statistics' in log
+
+
+@pytest.mark.timing
+def test_shutdown_on_signal_within_a_second(shutdown):
+    code, elapsed, log = shutdown
+    assert elapsed < 1.0, log

@@ -11,16 +11,11 @@ import sys
 import pytest
 import yaml
 
-try:
-    from bicycle_sim.dynamics import parameters
-except ImportError:  # a source checkout that is not installed: use the tree this file is in
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from bicycle_sim.dynamics import parameters
-
+from bicycle_sim.dynamics import parameters
 from bicycle_sim.dynamics.parameters import (
-    BENCHMARK_DESCRIPTIONS, BENCHMARK_PARAMETERS, MOORE_DESCRIPTIONS, MOORE_PARAMETERS,
-    ParameterError, benchmark_to_moore, bicycle_file, default_parameter_file, load_parameters,
-    validate_parameters,
+    BENCHMARK_DESCRIPTIONS, BENCHMARK_PARAMETERS, benchmark_to_moore, bicycle_file,
+    default_parameter_file, load_parameters, MOORE_DESCRIPTIONS, MOORE_PARAMETERS,
+    ParameterError, validate_parameters,
 )
 
 # Meijaard, Papadopoulos, Ruina, Schwab (2007), "Linearized dynamics equations for the balance
@@ -403,7 +398,8 @@ def test_bicycle_file_search_order(tmp_path, monkeypatch):
         bicycle_file('../benchmark')
 
     # Pretend to be an installed module: no source tree, then the venv, then ament prefixes.
-    monkeypatch.setattr(parameters, '__file__', str(tmp_path / 'lib' / 'pkg' / 'dynamics' / 'parameters.py'))
+    monkeypatch.setattr(parameters, '__file__',
+                        str(tmp_path / 'lib' / 'pkg' / 'dynamics' / 'parameters.py'))
     monkeypatch.setattr(sys, 'prefix', str(tmp_path / 'venv'))
     share = Path('share') / 'bicycle_sim' / 'config' / 'bicycles'
     first, second = tmp_path / 'ws1', tmp_path / 'ws2'

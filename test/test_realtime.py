@@ -1,16 +1,11 @@
 """Tests of bicycle_sim.realtime: deadlines, catch-up, resynchronisation, statistics (no ROS)."""
 
-from pathlib import Path
 import sys
 import time
 
 import pytest
 
-try:
-    from bicycle_sim.loop import realtime
-except ImportError:  # a source checkout that is not installed: use the tree this file is in
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from bicycle_sim.loop import realtime
+from bicycle_sim.loop import realtime
 
 from bicycle_sim.loop.realtime import FixedRateScheduler, LoopStatistics, sleep_until
 
@@ -160,6 +155,7 @@ def test_sleep_until_waits_for_the_deadline_with_a_fake_clock():
     assert naps == [0.05]
 
 
+@pytest.mark.timing
 def test_sleep_until_real_clock():
     deadline = time.monotonic() + 0.003
     assert sleep_until(deadline, spin=200e-6)

@@ -3,8 +3,8 @@
 import shutil
 import time
 
-import pytest
 from mcap_ros2._dynamic import serialize_dynamic
+import pytest
 
 from bicycle_sim import recording
 
@@ -151,6 +151,7 @@ def test_truncated_last_chunk_is_tolerated(tmp_path):
                    for c in chunks[:-1])]
     # the first two batches were flushed before the third was written; the last chunk is lost
     assert 200 <= len(kept) < 300
+
     def rows(messages):
         return [(m.topic, m.msgtype, m.log_time, m.publish_time, m.message.data)
                 for m in messages]

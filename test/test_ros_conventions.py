@@ -5,20 +5,13 @@ bicycle leans, where the front wheel points, which way it accelerates), not to t
 """
 
 import math
-from pathlib import Path
-import sys
 
 import numpy as np
 import pytest
 
-try:
-    from bicycle_sim.interface import conventions as rc
-except ImportError:  # a source checkout that is not installed: use the tree this file is in
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    from bicycle_sim.interface import conventions as rc
-
 from bicycle_sim import Simulator
 from bicycle_sim.dynamics.names import COORDINATE_NAMES
+from bicycle_sim.interface import conventions as rc
 
 UP = np.array([0.0, 0.0, 1.0])
 

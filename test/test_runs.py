@@ -13,14 +13,15 @@ import subprocess
 import sys
 import time
 
+from conftest import stamp, wait_until
 import numpy as np
 import pytest
 
-from bicycle_sim import Simulator, cli, recording
+from bicycle_sim import cli, recording, Simulator
 from bicycle_sim.recording import analysis
-from bicycle_sim.ros import headless
 from bicycle_sim.recording import replay
 from bicycle_sim.recording import runs
+from bicycle_sim.ros import headless
 
 TORQUES = """time,roll_torque,rear_wheel_torque,steer_torque
 0.5,,,1.5
@@ -179,23 +180,30 @@ def test_torques_file_is_validated(tmp_path):
 # the node (separate process) records
 
 
-rclpy = pytest.importorskip('rclpy')
-from test_node import NodeProcess, Probe  # noqa: E402
-
-
-def test_node_recording_round_trip_and_replay(tmp_path):
+def test_node_recording_round_trip_and_replay(tmp_path, node_process, probe):
+    pytest.importorskip('rclpy')
     path = tmp_path / 'node.mcap'
-    node = NodeProcess(tmp_path / 'node.log', ('record', str(path)), ('command_timeout', 0.2))
-    probe = Probe()
+    node = node_process(('record', str(path)), ('command_timeout', 0.2))
+    bike = probe()
     try:
-        probe.wait_ready()
-        probe.publish('steer_torque', 2.0)
-        time.sleep(1.0)
-        probe.publish('rear_wheel_torque', 10.0)
-        probe.publish('roll_torque', float('nan'))
-        time.sleep(1.5)
+        bike.wait_ready()
+        bike.publish('steer_torque', 2.0)
+        bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 2.0, 10.0,
+                      'the steer command to act')
+        t0 = time.monotonic()
+        bike.publish('rear_wheel_torque', 10.0)
+        bike.publish('roll_torque', float('nan'))
+        bike.delivered('rear_wheel_torque')
+        bike.delivered('roll_torque')
+        bike.wait_for(lambda: 'non-finite roll_torque' in node.log(), 10.0,
+                      'the non-finite roll_torque in the log')
+        bike.wait_for(lambda: any(m.effort[0] == 10.0 for _, m in
+                                  bike.since('joint_states', t0)), 10.0,
+                      'the rear wheel command to act')
+        bike.wait_for(lambda: len(bike.messages['diagnostics']) >= 2, 10.0,
+                      'two diagnostics messages')
     finally:
-        probe.close()
+        bike.close()
         code, _ = node.stop(signal.SIGINT)
     assert code == 0, node.log()
     contents = recording.read_mcap(path)
@@ -217,17 +225,22 @@ def test_node_recording_round_trip_and_replay(tmp_path):
     assert result['max_state_deviation'] < 1e-9
 
 
-def test_killed_node_leaves_all_but_the_last_second(tmp_path):
+@pytest.mark.timing
+def test_killed_node_leaves_all_but_the_last_second(tmp_path, node_process, probe):
+    pytest.importorskip('rclpy')
     path = tmp_path / 'killed.mcap'
-    node = NodeProcess(tmp_path / 'node.log', ('record', str(path)))
+    node = node_process(('record', str(path)))
+    bike = probe()
     try:
-        deadline = time.monotonic() + 60
-        while not (path.exists() and path.stat().st_size > 0) and time.monotonic() < deadline:
-            time.sleep(0.05)
+        wait_until(lambda: path.exists() and path.stat().st_size > 0, 60.0, 'the recording')
         started = time.monotonic()
-        time.sleep(4.0)
+        # 4 s of simulation time after the file appeared (the clock starts at 0).
+        clock0 = stamp(bike.fresh_state(timeout=60.0))
+        bike.wait_for(lambda: stamp(bike.latest('state')) >= clock0 + 4.0, 30.0,
+                      '4 s of simulation')
         elapsed = time.monotonic() - started
     finally:
+        bike.close()
         node.stop(signal.SIGKILL)
     assert not recording.read_mcap(path).complete
     out = subprocess.run([sys.executable, '-m', 'bicycle_sim.cli', 'analyze', str(path),

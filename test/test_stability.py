@@ -12,8 +12,8 @@ import math
 import numpy as np
 import pytest
 
-from bicycle_sim.dynamics import linearisation as linear
 from bicycle_sim.cli import eig
+from bicycle_sim.dynamics import linearisation as linear
 from bicycle_sim.dynamics import stability
 from bicycle_sim.dynamics.parameters import BENCHMARK_PARAMETERS
 from reference_values import CAPSIZE_SPEED as CAPSIZE
@@ -126,7 +126,7 @@ def test_speeds_outside_the_range_are_reported_as_not_found(capsys):
     (['--speeds', '0:1:2'], "'0:1:2' gives fewer than 2 speeds"),
     (['--speeds', '0:1000:0.001'], 'more than 100001'),
     (['--plot', 'eig.svg'], "'eig.svg' does not end in .png"),
-    (['--plot', '/no/such/dir/eig.png'], "does not exist"),
+    (['--plot', '/no/such/dir/eig.png'], 'does not exist'),
 ])
 def test_bad_arguments_give_one_line_errors(arguments, message, capsys):
     with pytest.raises(SystemExit) as exc:

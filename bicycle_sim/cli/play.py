@@ -1,12 +1,39 @@
-"""``bicycle_sim play RUN.mcap``: republish a recording (starts a ROS node: needs rclpy).
+"""``bicycle_sim play RUN.mcap``: republish a recording on its topics (starts a ROS node).
 
-The verb has its own argument parser in :mod:`bicycle_sim.ros.play`.
+Parses the arguments and checks the file without ROS, then plays it with
+:func:`bicycle_sim.ros.play.run` (which needs rclpy).
 """
 
-HELP = 'republish a recording on its topics (needs rclpy)'
+import argparse
+import sys
+
+from bicycle_sim.cli.common import positive_float
+from bicycle_sim.recording import read_mcap, RecordingError
 
 
 def main(argv=None):
-    """Run ``bicycle_sim play`` with the arguments after ``play``."""
-    from bicycle_sim.ros import play
-    return play.main(argv)
+    """``bicycle_sim play RUN.mcap [--rate X] [--clock] [--loop] [--topics ...]``."""
+    parser = argparse.ArgumentParser(prog='bicycle_sim play', description=__doc__.splitlines()[0])
+    parser.add_argument('path')
+    parser.add_argument('--rate', type=positive_float, default=1.0,
+                        help='playback speed factor (1: recorded timing)')
+    parser.add_argument('--clock', action='store_true', help='publish /clock')
+    parser.add_argument('--loop', action='store_true', help='start over at the end')
+    parser.add_argument('--topics', nargs='+', help='only these topics (absolute names)')
+    parser.add_argument('--delay', type=float, default=1.0,
+                        help='seconds between creating the publishers and the first message, '
+                        'for discovery (1.0)')
+    args = parser.parse_args(argv)
+    try:   # validate the file before starting ROS
+        read_mcap(args.path, decode=False)
+    except RecordingError as exc:
+        print(f'bicycle_sim play: error: {exc}', file=sys.stderr)
+        return 2
+    from bicycle_sim.ros.play import run
+    published, error = run(args.path, args.rate, args.clock, args.loop, args.topics,
+                           max(0.0, args.delay))
+    if error is not None:
+        print(f'bicycle_sim play: error: {error}', file=sys.stderr)
+        return 2
+    print(f'published {published} messages')
+    return 0

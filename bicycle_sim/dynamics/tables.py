@@ -218,6 +218,12 @@ def _rotated(cos: float, sin: float, ixx: float, izz: float, ixz: float
             sin * cos * (ixx - izz) + (cos * cos - sin * sin) * ixz)
 
 
+#: Moore parameters that are benchmark parameters under another name (Moore: benchmark).
+_RENAMED = {'rf': 'rF', 'rr': 'rR', 'mc': 'mB', 'md': 'mR', 'me': 'mH', 'mf': 'mF',
+            'ic22': 'IByy', 'id11': 'IRxx', 'id22': 'IRyy', 'ie22': 'IHyy', 'if11': 'IFxx',
+            'if22': 'IFyy', 'g': 'g'}
+
+
 def benchmark_to_moore(bench: Mapping[str, float]) -> dict[str, float]:
     """Convert Meijaard et al. (2007) benchmark parameters to Moore (2012) parameters.
 
@@ -257,37 +263,19 @@ def benchmark_to_moore(bench: Mapping[str, float]) -> dict[str, float]:
     cos, sin = math.cos(b['lam']), math.sin(b['lam'])
     ic11, ic33, ic31 = _rotated(cos, sin, b['IBxx'], b['IBzz'], b['IBxz'])
     ie11, ie33, ie31 = _rotated(cos, sin, b['IHxx'], b['IHzz'], b['IHxz'])
-    moore = {
-        'rf': b['rF'],
-        'rr': b['rR'],
+    moore = {name: b[bench_name] for name, bench_name in _RENAMED.items()}
+    moore.update(
         # rear wheel centre -> steer axis ground point, and steer axis -> front wheel centre
-        'd1': _along_c1(cos, sin, b['w'] + b['c'], b['rR']),
-        'd2': _along_c3(cos, sin, b['w'], b['rR'] - b['rF']),
-        'd3': _along_c1(cos, sin, -b['c'], -b['rF']),
+        d1=_along_c1(cos, sin, b['w'] + b['c'], b['rR']),
+        d2=_along_c3(cos, sin, b['w'], b['rR'] - b['rF']),
+        d3=_along_c1(cos, sin, -b['c'], -b['rF']),
         # rear wheel centre -> rear body mass centre
-        'l1': _along_c1(cos, sin, b['xB'], b['zB'] + b['rR']),
-        'l2': _along_c3(cos, sin, b['xB'], b['zB'] + b['rR']),
+        l1=_along_c1(cos, sin, b['xB'], b['zB'] + b['rR']),
+        l2=_along_c3(cos, sin, b['xB'], b['zB'] + b['rR']),
         # front wheel centre -> front assembly mass centre
-        'l3': _along_c1(cos, sin, b['xH'] - b['w'], b['zH'] + b['rF']),
-        'l4': _along_c3(cos, sin, b['xH'] - b['w'], b['zH'] + b['rF']),
-        'mc': b['mB'],
-        'md': b['mR'],
-        'me': b['mH'],
-        'mf': b['mF'],
-        'ic11': ic11,
-        'ic22': b['IByy'],
-        'ic33': ic33,
-        'ic31': ic31,
-        'id11': b['IRxx'],
-        'id22': b['IRyy'],
-        'ie11': ie11,
-        'ie22': b['IHyy'],
-        'ie33': ie33,
-        'ie31': ie31,
-        'if11': b['IFxx'],
-        'if22': b['IFyy'],
-        'g': b['g'],
-    }
+        l3=_along_c1(cos, sin, b['xH'] - b['w'], b['zH'] + b['rF']),
+        l4=_along_c3(cos, sin, b['xH'] - b['w'], b['zH'] + b['rF']),
+        ic11=ic11, ic33=ic33, ic31=ic31, ie11=ie11, ie33=ie33, ie31=ie31)
     return {name: moore[name] for name in MOORE_PARAMETERS}
 
 

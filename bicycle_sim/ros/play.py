@@ -108,29 +108,11 @@ def _sleep_until(deadline, stop):
     return stop.is_set()
 
 
-def main(argv=None):
-    """``bicycle_sim play RUN.mcap [--rate X] [--clock] [--loop] [--topics ...]``."""
-    import argparse
-    import sys
+def run(path, rate=1.0, clock=False, loop=False, topics=None, delay=1.0):
+    """Play a recording from a node of its own until the end, Ctrl-C or SIGTERM.
 
-    from bicycle_sim.cli.common import positive_float
-    parser = argparse.ArgumentParser(prog='bicycle_sim play', description=__doc__.splitlines()[0])
-    parser.add_argument('path')
-    parser.add_argument('--rate', type=positive_float, default=1.0,
-                        help='playback speed factor (1: recorded timing)')
-    parser.add_argument('--clock', action='store_true', help='publish /clock')
-    parser.add_argument('--loop', action='store_true', help='start over at the end')
-    parser.add_argument('--topics', nargs='+', help='only these topics (absolute names)')
-    parser.add_argument('--delay', type=float, default=1.0,
-                        help='seconds between creating the publishers and the first message, '
-                        'for discovery (1.0)')
-    args = parser.parse_args(argv)
-    try:   # validate the file before starting ROS
-        recording.read_mcap(args.path, decode=False)
-    except recording.RecordingError as exc:
-        print(f'bicycle_sim play: error: {exc}', file=sys.stderr)
-        return 2
-
+    Returns (messages published, error text or None).
+    """
     import rclpy
     from rclpy.executors import ExternalShutdownException
     rclpy.init()
@@ -138,15 +120,14 @@ def main(argv=None):
     stop = threading.Event()
     result = {}
 
-    def run():
+    def publish():
         try:
-            result['n'] = play(node, args.path, args.rate, args.clock, args.loop, args.topics,
-                               stop, max(0.0, args.delay))
+            result['n'] = play(node, path, rate, clock, loop, topics, stop, delay)
         except recording.RecordingError as exc:
             result['error'] = str(exc)
         finally:
             stop.set()
-    thread = threading.Thread(target=run, daemon=True)
+    thread = threading.Thread(target=publish, daemon=True)
     thread.start()
     try:
         while not stop.is_set():
@@ -157,8 +138,4 @@ def main(argv=None):
         thread.join(timeout=2.0)
         node.destroy_node()
         rclpy.try_shutdown()
-    if 'error' in result:
-        print(f'bicycle_sim play: error: {result["error"]}', file=sys.stderr)
-        return 2
-    print(f'published {result.get("n", 0)} messages')
-    return 0
+    return result.get('n', 0), result.get('error')

@@ -1,0 +1,391 @@
+"""Shared test helpers: this run's ROS domain, the node as a process, and test nodes (probes).
+
+One ROS domain id per test run (``ros_domain_id()``): derived from the pytest process id and
+claimed with a lock file, so concurrent runs on one machine do not hear each other.  Every
+process started by the tests (``ros_environment()``) and every in-process rclpy context
+(``RosContext``) uses it, with discovery limited to localhost.  rclpy and the message packages
+are imported only when a helper needs them: tests without ROS do not load them.
+
+Waiting: ``wait_until`` polls a condition with a deadline; the deadline only bounds how long
+the test waits (a fail-safe), it is not what the test checks.
+"""
+
+import functools
+import itertools
+import os
+from pathlib import Path
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+
+import pytest
+
+try:
+    import fcntl
+except ImportError:  # not POSIX: no lock, the pid alone picks the domain
+    fcntl = None
+
+#: Domain ids whose DDS ports stay clear of Linux's ephemeral port range (Fast DDS and
+#: Cyclone: 0..101 and 215..232); 0, the default every other ROS process uses, is left out.
+DOMAIN_IDS = tuple(range(1, 102)) + tuple(range(215, 233))
+_DOMAIN_LOCKS = []     # the open lock file of the claimed domain, held until the process exits
+
+
+@functools.cache
+def ros_domain_id():
+    """The ROS domain id of this test run (one per pytest process, shared by every test).
+
+    Starts from the pid and takes the first id that no other live process has claimed (an
+    exclusive lock on a file per id in the temporary directory, released when the process
+    ends); if all are taken, the pid's.
+    """
+    start = os.getpid() % len(DOMAIN_IDS)
+    order = [DOMAIN_IDS[(start + i) % len(DOMAIN_IDS)] for i in range(len(DOMAIN_IDS))]
+    if fcntl is None:
+        return order[0]
+    for domain in order:
+        path = Path(tempfile.gettempdir()) / f'bicycle_sim_test_ros_domain_{domain}.lock'
+        try:
+            lock = open(path, 'a')
+        except OSError:
+            continue
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            lock.close()
+            continue
+        _DOMAIN_LOCKS.append(lock)
+        return domain
+    return order[0]
+
+
+def ros_environment(**extra):
+    """The environment for a ROS process started by a test: this run's domain, localhost."""
+    env = dict(os.environ)
+    env.update(ROS_DOMAIN_ID=str(ros_domain_id()), ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST',
+               RCUTILS_LOGGING_BUFFERED_STREAM='0', PYTHONUNBUFFERED='1')
+    env.update(extra)
+    return env
+
+
+def node_executable():
+    """The installed console script (the venv's, else the one on PATH)."""
+    path = (shutil.which('bicycle_sim_node', path=str(Path(sys.prefix) / 'bin'))
+            or shutil.which('bicycle_sim_node'))
+    if path is None:
+        pytest.skip('bicycle_sim_node is not installed (pip install -e .)')
+    return path
+
+
+def wait_until(predicate, timeout=10.0, what='condition', interval=0.01):
+    """Poll ``predicate`` until it returns a true value (returned); fail after ``timeout`` s."""
+    deadline = time.monotonic() + timeout
+    while True:
+        value = predicate()
+        if value:
+            return value
+        if time.monotonic() >= deadline:
+            raise AssertionError(f'timed out after {timeout} s waiting for {what}')
+        time.sleep(interval)
+
+
+def stamp(msg):
+    """Header stamp [s] of a message (a MarkerArray: of its first marker; a Clock: clock)."""
+    if hasattr(msg, 'markers'):
+        msg = msg.markers[0]
+    t = msg.clock if hasattr(msg, 'clock') else msg.header.stamp
+    return t.sec + 1e-9 * t.nanosec
+
+
+# ------------------------------------------------------------------------------------------
+# the node as a process
+
+class NodeProcess:
+    """The node as a subprocess on this run's domain; its log (stderr and stdout) in a file.
+
+    ``params`` are (name, value) pairs given as ``-p name:=value``; ``args`` go before
+    ``--ros-args``, ``ros_args`` after it (e.g. ``('-r', '__ns:=/x')``).
+    """
+
+    def __init__(self, log_path, *params, args=(), ros_args=()):
+        self.log_path = Path(log_path)
+        self._log = open(self.log_path, 'wb')
+        cmd = [node_executable(), *args, '--ros-args', *ros_args]
+        for name, value in params:
+            cmd += ['-p', f'{name}:={value}']
+        self.proc = subprocess.Popen(cmd, stdout=self._log, stderr=subprocess.STDOUT,
+                                     env=ros_environment())
+
+    def log(self):
+        if not self._log.closed:
+            self._log.flush()
+        return self.log_path.read_text(errors='replace')
+
+    def stop(self, sig=signal.SIGINT, timeout=10.0):
+        """Send ``sig``; return (exit code, seconds until exit)."""
+        if self.proc.poll() is not None:
+            self._log.close()
+            return self.proc.returncode, 0.0
+        t0 = time.monotonic()
+        self.proc.send_signal(sig)
+        try:
+            code = self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            code = self.proc.wait()
+        self._log.close()
+        return code, time.monotonic() - t0
+
+
+# ------------------------------------------------------------------------------------------
+# test nodes in this process
+
+_names = itertools.count()
+
+
+class RosContext:
+    """An rclpy context of its own on this run's domain, one node spinning in a thread."""
+
+    def __init__(self, name):
+        rclpy = pytest.importorskip('rclpy')
+        from rclpy.context import Context
+        from rclpy.executors import SingleThreadedExecutor
+        from rclpy.signals import SignalHandlerOptions
+
+        self.context = Context()
+        # The discovery range is read from the environment when the context is initialised.
+        saved = os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE')
+        os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+        try:
+            rclpy.init(context=self.context, domain_id=ros_domain_id(),
+                       signal_handler_options=SignalHandlerOptions.NO)
+        finally:
+            if saved is None:
+                os.environ.pop('ROS_AUTOMATIC_DISCOVERY_RANGE', None)
+            else:
+                os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = saved
+        self.node = rclpy.create_node(f'{name}_{os.getpid()}_{next(_names)}',
+                                      context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor.add_node(self.node)
+        self.thread = threading.Thread(target=self._spin, daemon=True)
+        self.thread.start()
+
+    def _spin(self):
+        from rclpy.executors import ExternalShutdownException
+        try:
+            self.executor.spin()
+        except (ExternalShutdownException, KeyboardInterrupt):
+            pass
+
+    def close(self):
+        import rclpy
+        self.executor.shutdown(timeout_sec=1.0)
+        self.thread.join(timeout=2.0)
+        self.node.destroy_node()
+        rclpy.try_shutdown(context=self.context)
+
+
+def probe_topics():
+    """The topics a Probe records, with their message types."""
+    from diagnostic_msgs.msg import DiagnosticArray
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Odometry
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import JointState
+    from visualization_msgs.msg import MarkerArray
+    return {'joint_states': JointState, 'state': JointState, 'pose': PoseStamped,
+            'odom': Odometry, 'markers': MarkerArray, '/clock': Clock,
+            'diagnostics': DiagnosticArray}
+
+
+class Probe(RosContext):
+    """A test node for the bicycle_sim node: records every message with its arrival time.
+
+    It subscribes to the node's topics (``probe_topics()``) and ``fallen``, publishes its
+    commands, and calls its services and parameters, in ``namespace``.
+    """
+
+    def __init__(self, namespace=''):
+        super().__init__('probe')
+        from rclpy.parameter_client import AsyncParameterClient
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import Bool, Float64
+        from std_srvs.srv import SetBool, Trigger
+
+        self.ns = namespace
+        self.lock = threading.Lock()
+        topics = probe_topics()
+        self.messages = {topic: [] for topic in topics}
+        for topic, kind in topics.items():
+            self.node.create_subscription(
+                kind, self._name(topic),
+                lambda msg, topic=topic: self._record(topic, msg), QoSProfile(depth=100))
+        self.fallen = []
+        self.node.create_subscription(
+            Bool, self._name('fallen'), lambda msg: self._record_fallen(msg),
+            QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.TRANSIENT_LOCAL))
+        self.commands = {name: self.node.create_publisher(Float64, self._name(name), 10)
+                         for name in ('steer_torque', 'rear_wheel_torque', 'roll_torque')}
+        self.reset_client = self.node.create_client(Trigger, self._name('reset'))
+        self.pause_client = self.node.create_client(SetBool, self._name('pause'))
+        self.params = AsyncParameterClient(self.node, self._name('bicycle_sim'))
+
+    def _name(self, name):
+        return name if name.startswith('/') or not self.ns else f'{self.ns}/{name}'
+
+    def _record(self, topic, msg):
+        with self.lock:
+            self.messages[topic].append((time.monotonic(), msg))
+
+    def _record_fallen(self, msg):
+        with self.lock:
+            self.fallen.append(msg.data)
+
+    # -- helpers -----------------------------------------------------------------------
+
+    def clear(self):
+        with self.lock:
+            for messages in self.messages.values():
+                messages.clear()
+
+    def since(self, topic, t0):
+        with self.lock:
+            return [(t, m) for t, m in self.messages[topic] if t >= t0]
+
+    def latest(self, topic):
+        with self.lock:
+            return self.messages[topic][-1][1] if self.messages[topic] else None
+
+    def wait_for(self, predicate, timeout=10.0, what='condition'):
+        return wait_until(predicate, timeout, what)
+
+    def wait_ready(self, timeout=60.0):
+        """Wait until the node is up: messages arrive and its services answer."""
+        self.wait_for(lambda: self.latest('state') is not None, timeout, 'the first state')
+        assert self.reset_client.wait_for_service(timeout_sec=timeout)
+        assert self.pause_client.wait_for_service(timeout_sec=timeout)
+        assert self.params.wait_for_services(timeout_sec=timeout)
+        for pub in self.commands.values():
+            self.wait_for(lambda pub=pub: pub.get_subscription_count() > 0, timeout,
+                          'the command subscriptions')
+
+    def wait_for_messages(self, topic, count, t0=None, timeout=10.0):
+        """Wait until ``count`` messages of ``topic`` arrived since ``t0`` (default: now)."""
+        t0 = time.monotonic() if t0 is None else t0
+        return self.wait_for(lambda: (lambda s: s if len(s) >= count else None)(
+            self.since(topic, t0)), timeout, f'{count} {topic} messages')
+
+    def wait_past(self, topic, t, timeout=30.0):
+        """Wait until a message of ``topic`` arrives at (monotonic) time ``t`` or later."""
+        self.wait_for(lambda: self.since(topic, t), timeout + max(0.0, t - time.monotonic()),
+                      f'a {topic} message after the window')
+
+    def result(self, future, timeout=10.0):
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        assert done.wait(timeout), 'no response'
+        return future.result()
+
+    def pause(self, on):
+        import re
+        from std_srvs.srv import SetBool
+        res = self.result(self.pause_client.call_async(SetBool.Request(data=on)))
+        assert res.success, res.message
+        return float(re.search(r'clock ([0-9.]+) s', res.message).group(1))
+
+    def reset(self):
+        from std_srvs.srv import Trigger
+        res = self.result(self.reset_client.call_async(Trigger.Request()))
+        assert res.success, res.message
+        return res
+
+    def set_parameters(self, **values):
+        from rclpy.parameter import Parameter
+        params = [Parameter(name, value=value) for name, value in values.items()]
+        return self.result(self.params.set_parameters(params)).results
+
+    def set_ok(self, **values):
+        for name, result in zip(values, self.set_parameters(**values)):
+            assert result.successful, f'{name}: {result.reason}'
+
+    def publish(self, name, value):
+        from std_msgs.msg import Float64
+        self.commands[name].publish(Float64(data=float(value)))
+
+    def delivered(self, name, timeout=5.0):
+        """Wait until the node has acknowledged every command published on ``name``."""
+        from rclpy.duration import Duration
+        assert self.commands[name].wait_for_all_acked(Duration(seconds=timeout)), \
+            f'{name} commands not acknowledged within {timeout} s'
+
+    def fresh_state(self, after_clock=None, timeout=5.0):
+        """Wait for a state message published after now (and stamped >= after_clock)."""
+        t0 = time.monotonic()
+
+        def ready():
+            for _, msg in self.since('state', t0):
+                if after_clock is None or stamp(msg) >= after_clock - 1e-9:
+                    return msg
+            return None
+        return self.wait_for(ready, timeout, 'a fresh state')
+
+    def restart(self, **params):
+        """Pause, set parameters, reset; return the frozen clock [s] (the new episode start)."""
+        clock = self.pause(True)
+        if params:
+            self.set_ok(**params)
+        self.reset()
+        return clock
+
+
+# ------------------------------------------------------------------------------------------
+# fixtures
+
+@pytest.fixture(scope='session')
+def domain_id():
+    """This run's ROS domain id."""
+    return ros_domain_id()
+
+
+@pytest.fixture
+def node_process(tmp_path):
+    """Start node processes: ``node_process(*params, log=..., args=..., ros_args=...)``.
+
+    Each is stopped (SIGINT, then SIGKILL) after the test if it is still running.
+    """
+    started = []
+
+    def start(*params, log=None, **kwargs):
+        log = tmp_path / f'node{len(started)}.log' if log is None else log
+        started.append(NodeProcess(log, *params, **kwargs))
+        return started[-1]
+    yield start
+    for node in started:
+        node.stop()
+
+
+@pytest.fixture
+def probe():
+    """Create probes: ``probe(namespace='')``; each is closed after the test."""
+    made = []
+
+    def create(namespace=''):
+        made.append(Probe(namespace))
+        return made[-1]
+    yield create
+    for p in made:
+        p.close()
+
+
+@pytest.fixture(scope='module')
+def ros_node():
+    """A test node of its own rclpy context on this run's domain, spinning in a thread."""
+    ros = RosContext('observer')
+    yield ros.node
+    ros.close()
