@@ -28,6 +28,7 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     max_abs_roll_rad, max_abs_steer_rad, distance_m, energy_relative_change,
     max_holonomic_residual_m, max_nonholonomic_residual_m_s, fell, fall_time_s.
     """
+    from bicycle_sim.dynamics import names
     from bicycle_sim.dynamics.simulator import Simulator
     from bicycle_sim.interface import settings as st
     from bicycle_sim.loop.clock import rate_of_step
@@ -43,14 +44,15 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     n_total = int(round(duration / dt))
     e0 = sim.energy()
     stats = {'roll': 0.0, 'steer': 0.0, 'hol': 0.0, 'nh': 0.0, 'distance': 0.0,
-             'last': (sim.q[0], sim.q[1])}
+             'last': (sim.q[names.X], sim.q[names.Y])}
 
     def on_sample(*_):
         q = sim.q
-        stats['roll'] = max(stats['roll'], abs(q[3]))
-        stats['steer'] = max(stats['steer'], abs(q[6]))
-        stats['distance'] += math.hypot(q[0] - stats['last'][0], q[1] - stats['last'][1])
-        stats['last'] = (q[0], q[1])
+        stats['roll'] = max(stats['roll'], abs(q[names.ROLL]))
+        stats['steer'] = max(stats['steer'], abs(q[names.STEER]))
+        x, y = q[names.X], q[names.Y]
+        stats['distance'] += math.hypot(x - stats['last'][0], y - stats['last'][1])
+        stats['last'] = (x, y)
         hol, nh = sim.constraint_residuals()
         stats['hol'], stats['nh'] = max(stats['hol'], hol), max(stats['nh'], nh)
 

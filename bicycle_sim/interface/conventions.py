@@ -1,6 +1,6 @@
 """The one place that converts between the model's conventions and ROS REP-103 (ROS-free).
 
-The model (:mod:`bicycle_sim.names`, Moore 2012) works in the Newtonian frame N with n1
+The model (:mod:`bicycle_sim.dynamics.names`, Moore 2012) works in the Newtonian frame N with n1
 forward, n2 to the *right* and n3 *down*.  Everything ROS-facing (REP-103) works in the
 ``odom`` frame with x forward, y to the *left* and z *up*.  Both are right-handed and share the
 first axis, so the change of frame is the rotation by pi about x::
@@ -54,6 +54,8 @@ import math
 
 import numpy as np
 
+from bicycle_sim.dynamics import names
+
 __all__ = [
     'JOINT_NAMES', 'S', 'STATE_NAMES', 'STATE_SIGNS',
     'base_rotation', 'base_twist', 'commands_from_torques', 'cylinder_between',
@@ -71,10 +73,10 @@ _SV = np.array([1.0, -1.0, -1.0])
 #: Joints of ``joint_states``, in order.
 JOINT_NAMES = ('rear_wheel_joint', 'steer_joint', 'front_wheel_joint')
 # Moore index (0-based into q, u) of each joint and its ROS sign.
-_JOINT_INDEX = (5, 6, 7)
+_JOINT_INDEX = (names.REAR_WHEEL, names.STEER, names.FRONT_WHEEL)
 _JOINT_SIGN = (-1.0, -1.0, -1.0)
 
-#: Names of the ``state`` topic entries (Moore's coordinates, see bicycle_sim.names).
+#: Names of the ``state`` topic entries (Moore's coordinates, see bicycle_sim.dynamics.names).
 STATE_NAMES = ('x', 'y', 'yaw', 'roll', 'pitch', 'rear_wheel', 'steer', 'front_wheel')
 #: ROS sign of each coordinate (and its rate): ROS value = sign * model value.
 STATE_SIGNS = {'x': 1.0, 'y': -1.0, 'yaw': -1.0, 'roll': 1.0, 'pitch': -1.0,

@@ -37,13 +37,11 @@ out; the fall check runs after each chunk.
 
 import threading
 
-from bicycle_sim.dynamics.names import COORDINATE_INDEX
+from bicycle_sim.dynamics.names import ROLL
 from bicycle_sim.errors import IntegrationError
 from bicycle_sim.interface import conventions, settings as st
 from bicycle_sim.loop.clock import ns_from_s, StepClock
 from bicycle_sim.loop.commands import NAMES, TorqueCommands
-
-_ROLL = COORDINATE_INDEX['roll']
 
 
 def _nothing(*args):
@@ -180,7 +178,7 @@ class SimulationLoop:
                     break
                 taken += m
                 self.clock_ns = self.clock.at(self.sim.steps)
-                roll = float(self.sim.q[_ROLL])
+                roll = float(self.sim.q[ROLL])
                 if abs(roll) > self.fall_angle:
                     self._fell(roll)
         return taken

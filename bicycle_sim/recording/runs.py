@@ -30,12 +30,12 @@ from typing import Dict, List, NamedTuple, Optional
 import numpy as np
 
 from bicycle_sim.errors import RecordingError, RunError
-from bicycle_sim.interface import conventions as rc
+from bicycle_sim.interface import conventions as rc, topics
+from bicycle_sim.interface.topics import COMMAND_TOPICS
 from bicycle_sim.loop.clock import ns_from_stamp, s_from_ns
 from bicycle_sim.recording.reader import read_mcap
 
 FORMAT_VERSION = '1'
-COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
 SETTINGS_RECORD = 'bicycle_sim.settings'
 LEGACY_SETTINGS_RECORD = 'bicycle_sim.parameters'   # its name in files recorded before
 
@@ -130,7 +130,7 @@ def _read_run_file(path):
     if ns is None:
         raise RunError(f'{contents.path}: not a bicycle_sim run: no state topic among '
                        f'{sorted(contents.topics) or "no topics"}')
-    expected = {f'{ns}/state': 'sensor_msgs/msg/JointState'}
+    expected = {f'{ns}/state': topics.topic('state').type}
     for topic, msgtype in expected.items():
         if contents.topics.get(topic) != msgtype:
             raise RunError(f'{contents.path}: topic {topic} has type '

@@ -17,6 +17,7 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from visualization_msgs.msg import Marker, MarkerArray
 
+from bicycle_sim.dynamics import names
 from bicycle_sim.errors import RecordingError
 from bicycle_sim.interface import conventions as rc
 from bicycle_sim.interface.topics import STATE_TOPICS
@@ -63,7 +64,7 @@ class BicycleMessages:
     def __init__(self, sim, frame_id='odom', base_frame_id='base_link'):
         """``sim`` must be upright and steered straight: its pitch is the base_link offset."""
         p = sim.parameters
-        self.nominal_pitch = float(sim.q[4])
+        self.nominal_pitch = float(sim.q[names.PITCH])
         self._d2 = p['d2']
         self.joints = JointState(name=list(rc.JOINT_NAMES))
         self.state = JointState(name=list(rc.STATE_NAMES))
@@ -125,7 +126,9 @@ class BicycleMessages:
         odom.header.stamp = t
         _set_pose(odom.pose.pose, position, quaternion)
         velocity = rc.position_to_ros([u[0], u[1], 0.0])
-        omega = rc.position_to_ros(rc.rear_frame_angular_velocity(q[2], q[3], u[2], u[3], u[4]))
+        omega = rc.position_to_ros(rc.rear_frame_angular_velocity(
+            q[names.YAW], q[names.ROLL], u[names.YAW_RATE], u[names.ROLL_RATE],
+            u[names.PITCH_RATE]))
         linear, angular = rc.base_twist(rotation, velocity, omega)
         _set_vector(odom.twist.twist.linear, linear)
         _set_vector(odom.twist.twist.angular, angular)

@@ -2,7 +2,7 @@
 # equations for the balance and steer of a bicycle: a benchmark and review", Proc. R. Soc. A
 # 463:1955-1982, Table 1 (a bicycle with a rigid rider, body B, on its rear frame).
 #
-# File format (read by bicycle_sim.parameters.load_parameters):
+# File format (read by bicycle_sim.dynamics.parameters.load_parameters):
 #   parameterisation: 'benchmark' (Meijaard 2007 Table 1 names) or 'moore' (Moore 2012 names);
 #   parameters: every parameter of that parameterisation exactly once, as a YAML number in SI
 #     units (angles in radians; write exponents with a decimal point, 1.0e-3, or YAML reads a

@@ -3,7 +3,7 @@
 # Carvallo-Whipple example (converted as dtk.bicycle.benchmark_to_moore does, front frame mass
 # centre measured from the front wheel centre). Same bicycle as benchmark.yaml.
 #
-# File format (read by bicycle_sim.parameters.load_parameters):
+# File format (read by bicycle_sim.dynamics.parameters.load_parameters):
 #   parameterisation: 'benchmark' (Meijaard 2007 Table 1 names) or 'moore' (Moore 2012 names);
 #   parameters: every parameter of that parameterisation exactly once, as a YAML number in SI
 #     units (write exponents with a decimal point, 1.0e-3, or YAML reads a string). No other
