@@ -187,6 +187,8 @@ def test_node_recording_round_trip_and_replay(tmp_path, node_process, probe):
     bike = probe()
     try:
         bike.wait_ready()
+        # Past start-up (discovery settles): a 0.2 s command window is then seen whole.
+        bike.fresh_state(after_clock=0.5, timeout=30.0)
         bike.publish('steer_torque', 2.0)
         bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 2.0, 10.0,
                       'the steer command to act')
