@@ -57,6 +57,7 @@ def test_simulate_writes_every_topic_readable_by_independent_readers(simulated):
                      '/odom': 'nav_msgs/msg/Odometry',
                      '/markers': 'visualization_msgs/msg/MarkerArray',
                      '/fallen': 'std_msgs/msg/Bool',
+                     '/events': 'std_msgs/msg/String',
                      '/roll_torque': 'std_msgs/msg/Float64',
                      '/rear_wheel_torque': 'std_msgs/msg/Float64',
                      '/steer_torque': 'std_msgs/msg/Float64'}
@@ -183,11 +184,12 @@ def test_torques_file_is_validated(tmp_path):
 def test_node_recording_round_trip_and_replay(tmp_path, node_process, probe):
     pytest.importorskip('rclpy')
     path = tmp_path / 'node.mcap'
-    node = node_process(('record', str(path)), ('command_timeout', 0.2))
+    node = node_process(('record', str(path)), ('command_timeout', 1.0))
     bike = probe()
     try:
         bike.wait_ready()
-        # Past start-up (discovery settles): a 0.2 s command window is then seen whole.
+        # Past start-up (discovery settles), and a command window (1 s) that a probe lagging
+        # under load (the publishers keep the last 10 messages) still sees.
         bike.fresh_state(after_clock=0.5, timeout=30.0)
         bike.publish('steer_torque', 2.0)
         bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 2.0, 10.0,
