@@ -23,6 +23,7 @@
     max_rear_wheel_torque: 100.0   # [N m]
     max_steer_torque: 20.0         # [N m]
     fall_angle: 0.7853981633974483 # [rad] (pi/4)
+    steer_limit: 1.4               # [rad]; |steer| beyond is a fall (constraints singular at pi/2)
     on_fall: stop                  # stop | reset
     publish_clock: false           # publish /clock (read-only)
     frame_id: odom                 # (read-only)

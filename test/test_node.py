@@ -46,7 +46,7 @@ JOINTS = ['rear_wheel_joint', 'steer_joint', 'front_wheel_joint']
 DEFAULTS = dict(initial_speed=4.6, initial_roll=0.0, initial_roll_rate=0.5, initial_steer=0.0,
                 initial_steer_rate=0.0, initial_yaw=0.0, initial_x=0.0, initial_y=0.0,
                 command_timeout=0.5, max_roll_torque=200.0, max_rear_wheel_torque=100.0,
-                max_steer_torque=20.0, fall_angle=math.pi / 4, on_fall='stop',
+                max_steer_torque=20.0, fall_angle=math.pi / 4, steer_limit=1.4, on_fall='stop',
                 real_time_factor=1.0, publish_rate_hz=100.0)
 
 
@@ -502,17 +502,21 @@ def test_fall_with_on_fall_reset(bike, restore):
 def test_roll_torque_sign_and_a_failed_integration_stops_until_reset(bike, restore):
     """+200 N m roll torque (about x forward: leans right) until the model cannot go on."""
     t_clock0 = bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0,
-                            fall_angle=1.55, command_timeout=0.0)
+                            fall_angle=1.55, steer_limit=math.pi, command_timeout=0.0)
     bike.publish('roll_torque', 200.0)
     bike.delivered('roll_torque')
     t0 = time.monotonic()
     bike.pause(False)
     bike.wait_for(lambda: 'integration failed' in bike.process.log(), 10.0,
                   'the integration failure')
-    rolls = [dict(zip(m.name, m.position))['roll'] for _, m in bike.since('state', t0)
-             if stamp(m) > t_clock0 + 1e-9]          # since the bicycle runs again
-    assert rolls[5] > 0.3               # leans right first
+
+    def running_rolls():   # since the bicycle runs again (it stops after 0.43 s)
+        r = [dict(zip(m.name, m.position))['roll'] for _, m in bike.since('state', t0)
+             if stamp(m) > t_clock0 + 1e-9]
+        return r if len(r) > 30 else None
+    rolls = bike.wait_for(running_rolls, 10.0, 'the states of the run')
     frozen = settled_state(bike)
+    assert rolls[5] > 0.3               # leans right first
     later = bike.wait_for_messages('state', 20)[-1][1]
     assert stamp(later) == stamp(frozen)   # stopped
     assert all(math.isfinite(v) for v in later.position)

@@ -184,12 +184,11 @@ def test_torques_file_is_validated(tmp_path):
 def test_node_recording_round_trip_and_replay(tmp_path, node_process, probe):
     pytest.importorskip('rclpy')
     path = tmp_path / 'node.mcap'
-    node = node_process(('record', str(path)), ('command_timeout', 1.0))
+    node = node_process(('record', str(path)), ('command_timeout', 0.2))
     bike = probe()
     try:
         bike.wait_ready()
-        # Past start-up (discovery settles), and a command window (1 s) that a probe lagging
-        # under load (the publishers keep the last 10 messages) still sees.
+        # Past start-up, when discovery has settled.
         bike.fresh_state(after_clock=0.5, timeout=30.0)
         bike.publish('steer_torque', 2.0)
         bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 2.0, 10.0,

@@ -2,6 +2,8 @@
 
 import argparse
 import math
+import os
+import pathlib
 import sys
 
 from bicycle_sim.errors import BicycleSimError
@@ -26,11 +28,83 @@ def positive_float(text):
     return value
 
 
+def bounded_float(low, high, unit=''):
+    """Argparse type factory: a finite number in [low, high] (the message names the range)."""
+    def parse(text):
+        value = finite_float(text)
+        if not low <= value <= high:
+            raise argparse.ArgumentTypeError(f'{text!r} is not in [{low:g}, {high:g}]{unit}')
+        return value
+    return parse
+
+
+def add_force_argument(parser):
+    """``--force``: overwrite existing output files (see :func:`check_output`)."""
+    parser.add_argument('--force', action='store_true',
+                        help='overwrite existing output files (never the input files)')
+
+
+def _same_file(path, other):
+    try:
+        return os.path.samefile(path, other)
+    except OSError:   # one of them does not exist (or cannot be looked at)
+        return os.path.realpath(path) == os.path.realpath(other)
+
+
+def check_output(path, force=False, inputs=()):
+    """Check, before any work, that the output file ``path`` may be written.
+
+    Raises ValueError naming the path when it is one of ``inputs`` (the files the command
+    reads are never overwritten, not even with ``force``), a directory, in a directory that
+    does not exist, or an existing regular file and not ``force``.  Devices (``/dev/null``)
+    are fine.
+    """
+    for other in inputs:
+        if other is not None and _same_file(path, other):
+            raise ValueError(f'{path} is an input of this command; it is never overwritten')
+    target = pathlib.Path(path)
+    if target.is_dir():
+        raise ValueError(f'{path} is a directory')
+    if not target.parent.is_dir():
+        raise ValueError(f'directory does not exist: {target.parent}')
+    if target.is_file() and not force:
+        raise ValueError(f'{path} exists; use --force to overwrite it')
+
+
+def check_output_directory(directory, names, force=False, inputs=()):
+    """:func:`check_output` for the files ``names`` in ``directory`` (created if missing)."""
+    if os.path.lexists(directory) and not os.path.isdir(directory):
+        raise ValueError(f'{directory} exists and is not a directory')
+    if os.path.isdir(directory):
+        for name in names:
+            check_output(os.path.join(directory, name), force, inputs)
+
+
 def add_bicycle_argument(parser):
     """``--bicycle FILE`` (like the node setting), with ``--parameters`` as an alias."""
     parser.add_argument('--bicycle', '--parameters', dest='bicycle', default=None,
                         metavar='FILE',
                         help='bicycle parameter file (default: the benchmark bicycle)')
+
+
+def json_ready(obj):
+    """``obj`` with non-finite floats as None and NumPy values as Python ones (for JSON)."""
+    if isinstance(obj, dict):
+        return {str(key): json_ready(value) for key, value in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [json_ready(value) for value in obj]
+    if hasattr(obj, 'tolist') and not isinstance(obj, (str, bytes)):   # NumPy arrays, scalars
+        return json_ready(obj.tolist())
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def json_text(obj, indent=2):
+    """Strict JSON text of ``obj`` (what ``--json`` prints): ``null`` for NaN and infinities,
+    never the ``NaN``/``Infinity`` that are not JSON."""
+    import json
+    return json.dumps(json_ready(obj), indent=indent, allow_nan=False)
 
 
 #: What a verb reports as ``error: ...`` with exit status 2 instead of a traceback.
@@ -43,4 +117,8 @@ def run_verb(command, func, args):
         return func(args)
     except EXPECTED_ERRORS as exc:
         print(f'bicycle_sim {command}: error: {exc}', file=sys.stderr)
+        return 2
+    except OSError as exc:   # a file the verb reads or writes, not converted where it is used
+        where = f'{exc.filename}: ' if exc.filename else ''
+        print(f'bicycle_sim {command}: error: {where}{exc.strerror or exc}', file=sys.stderr)
         return 2

@@ -14,7 +14,8 @@ import subprocess
 import sys
 import time
 
-from bicycle_sim.cli.common import finite_float
+from bicycle_sim.cli.common import bounded_float
+from bicycle_sim.interface.settings import SPECS
 
 #: Time [s] the controller gets to design its gains and start before the simulator starts.
 CONTROLLER_HEAD_START = 3.0
@@ -40,17 +41,20 @@ def _stop(proc, timeout=5.0):
 
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='bicycle_sim demo', description=__doc__.splitlines()[0])
-    parser.add_argument('--duration', type=finite_float, default=10.0,
+    parser.add_argument('--duration', type=bounded_float(*SPECS['duration'].range, ' s'),
+                        default=10.0,
                         help='wall-clock seconds to run (0: until Ctrl-C) (10)')
-    parser.add_argument('--speed', type=finite_float, default=4.6,
+    parser.add_argument('--speed', type=bounded_float(*SPECS['initial_speed'].range, ' m/s'),
+                        default=4.6,
                         help='initial speed, and the controller target [m/s] (4.6)')
     parser.add_argument('--controller', action='store_true', help='run balance_controller')
     parser.add_argument('--record-dir', default='runs', help='where the recording goes (runs)')
     args = parser.parse_args(argv)
-    if args.duration < 0:
-        parser.error(f'--duration must be >= 0, got {args.duration!r}')
     record_dir = pathlib.Path(args.record_dir)
-    record_dir.mkdir(parents=True, exist_ok=True)
+    try:
+        record_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        parser.error(f'--record-dir {record_dir}: {exc.strerror or exc}')
     path = record_dir / time.strftime('%Y%m%d-%H%M%S.mcap')
 
     procs = []

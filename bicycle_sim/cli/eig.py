@@ -5,25 +5,27 @@ parses its arguments and delegates to :mod:`bicycle_sim.dynamics.stability`.
 """
 
 import argparse
-import json
 import math
 import os
 import sys
 
 import numpy as np
 
-from bicycle_sim.cli.common import add_bicycle_argument, run_verb
+from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
+                                    json_text, run_verb)
 from bicycle_sim.dynamics import stability
 
 #: Most speeds one command evaluates (about 1 ms each).
 MAX_SPEEDS = 100001
+#: Largest speed [m/s] (STOP) evaluated, as the simulator's initial speeds.
+MAX_SPEED = 1000.0
 
 
 def parse_speeds(text):
     """Argparse type: ``START:STOP:STEP`` [m/s] -> the speeds START, START+STEP, ..., <= STOP.
 
-    Needs 0 <= START < STOP, STEP > 0, all finite, at most :data:`MAX_SPEEDS` speeds; STOP is
-    included when it is on the grid (to 1e-9 of a step).
+    Needs 0 <= START < STOP <= :data:`MAX_SPEED`, STEP > 0, at most :data:`MAX_SPEEDS` speeds;
+    STOP is included when it is on the grid (to 1e-9 of a step).
     """
     parts = str(text).split(':')
     if len(parts) != 3:
@@ -43,6 +45,9 @@ def parse_speeds(text):
         raise argparse.ArgumentTypeError(f'START {parts[0]!r} in {text!r} is negative')
     if not stop > start:
         raise argparse.ArgumentTypeError(f'STOP {parts[1]!r} in {text!r} is not > START')
+    if stop > MAX_SPEED:
+        raise argparse.ArgumentTypeError(f'STOP {parts[1]!r} in {text!r} is more than '
+                                         f'{MAX_SPEED:g} m/s')
     if not step > 0:
         raise argparse.ArgumentTypeError(f'STEP {parts[2]!r} in {text!r} is not > 0')
     count = math.floor((stop - start) / step + 1e-9) + 1
@@ -66,12 +71,13 @@ def _check_plot_path(path):
 
 def run(args):
     """Handler of the ``eig`` verb (``args`` from :func:`add_parser`); returns 0."""
+    if args.plot:   # before any work
+        check_output(args.plot, args.force, inputs=(args.bicycle,))
     result = stability.analyze(args.bicycle, args.speeds)
     if args.plot:
         stability.plot(result, args.plot)
     if args.json:
-        json.dump(result, sys.stdout)
-        sys.stdout.write('\n')
+        print(json_text(result, indent=None))
     else:
         print(stability.format_text(result))
         if args.plot:
@@ -88,7 +94,9 @@ def add_parser(subparsers):
                      metavar='START:STOP:STEP', help='speeds [m/s] (0:10:0.01); the weave and '
                      'capsize speeds are searched in [START, STOP]')
     eig.add_argument('--plot', type=_check_plot_path, default=None, metavar='FILE.png',
-                     help='write the Meijaard 2007 Fig. 3 style plot to this PNG file')
+                     help='write the Meijaard 2007 Fig. 3 style plot to this PNG file (not '
+                     'overwritten unless --force)')
+    add_force_argument(eig)
     eig.add_argument('--json', action='store_true',
                      help='print the result as JSON (keys weave_speed, capsize_speed, speeds, '
                      'eigenvalues, stable, parameters)')

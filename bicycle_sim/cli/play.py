@@ -7,7 +7,7 @@ Parses the arguments and checks the file without ROS, then plays it with
 import argparse
 import sys
 
-from bicycle_sim.cli.common import positive_float
+from bicycle_sim.cli.common import bounded_float, positive_float
 from bicycle_sim.recording import read_mcap, RecordingError
 
 
@@ -20,19 +20,30 @@ def main(argv=None):
     parser.add_argument('--clock', action='store_true', help='publish /clock')
     parser.add_argument('--loop', action='store_true', help='start over at the end')
     parser.add_argument('--topics', nargs='+', help='only these topics (absolute names)')
-    parser.add_argument('--delay', type=float, default=1.0,
+    parser.add_argument('--delay', type=bounded_float(0.0, 3600.0, ' s'), default=1.0,
                         help='seconds between creating the publishers and the first message, '
                         'for discovery (1.0)')
     args = parser.parse_args(argv)
     try:   # validate the file before starting ROS
-        read_mcap(args.path, decode=False)
+        contents = read_mcap(args.path, decode=False)
     except RecordingError as exc:
         print(f'bicycle_sim play: error: {exc}', file=sys.stderr)
         return 2
+    wanted = set(args.topics) if args.topics else set(contents.topics)
+    other = sorted(f'{topic} ({contents.encodings[topic]})' for topic in wanted
+                   if contents.encodings.get(topic, 'cdr') != 'cdr')
+    if other:
+        print(f'bicycle_sim play: error: {args.path}: play republishes cdr (ROS 2) messages; '
+              f'other encodings: {", ".join(other)}', file=sys.stderr)
+        return 2
+    if contents.damaged:
+        print(f'bicycle_sim play: warning: {contents.note}', file=sys.stderr)
     from bicycle_sim.ros.play import run
     published, error = run(args.path, args.rate, args.clock, args.loop, args.topics,
                            max(0.0, args.delay))
-    if error is not None:
+    if error is None and published == 0:
+        error = f'{args.path}: no message was published'
+    if error is not None:   # nothing (or not all) published: exit status 2
         print(f'bicycle_sim play: error: {error}', file=sys.stderr)
         return 2
     print(f'published {published} messages')

@@ -1,6 +1,6 @@
 """``bicycle_sim replay RUN.mcap``: re-simulate a recorded run and compare."""
 
-import json
+from bicycle_sim.cli.common import json_text
 
 
 def add_parser(subparsers):
@@ -18,9 +18,14 @@ def run(args):
     from bicycle_sim.recording.runs import load_run
     result = replay(load_run(args.path))
     if args.json:
-        print(json.dumps(result, indent=2))
+        print(json_text(result))
     else:
         print(f"replayed {result['duration_s']:.3f} s with {result['commands_applied']} "
-              f"commands: largest deviation from the {result['samples_compared']} recorded "
-              f"states {result['max_state_deviation']:.3e}")
+              f"commands, {result['resets']} resets, {result['pauses']} pauses and "
+              f"{result['settings_changes']} setting changes: largest deviation from the "
+              f"{result['samples_compared']} recorded states {result['max_state_deviation']:.3e}")
+        if not result['events_recorded']:
+            print('note: the recording has no events topic (recorded before it existed): '
+                  'resets, pauses and setting changes are not replayed, the deviation after '
+                  'the first of them is not a replay error')
     return 0

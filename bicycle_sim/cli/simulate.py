@@ -6,27 +6,46 @@ needs the ROS message packages).  Both step the bicycle through
 :class:`bicycle_sim.loop.simulation.SimulationLoop`, as the node does.
 """
 
+import argparse
 import math
+import os
 import sys
 import time
 
-from bicycle_sim.cli.common import add_bicycle_argument, finite_float, positive_float
+from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, bounded_float,
+                                    check_output, finite_float, positive_float)
 
 #: Sampling period [s] of the summary's maxima and residuals.
 SAMPLE_PERIOD = 0.01
+#: Longest run [s] (--duration); about 11.6 days of simulated time.
+MAX_DURATION = 1.0e6
+#: Allowed steps [s] (--dt): the node's rate_hz range, 10 to 100000 Hz.
+DT_RANGE = (1.0e-5, 0.1)
+
+
+def _duration(text):
+    """Argparse type of --duration: a number in (0, MAX_DURATION] [s]."""
+    value = positive_float(text)
+    if value > MAX_DURATION:
+        raise argparse.ArgumentTypeError(f'{text!r} is more than {MAX_DURATION:g} s')
+    return value
 
 
 def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_rate=0.5,
-                     roll=0.0, steer=0.0, steer_rate=0.0, fall_angle=math.pi / 4):
+                     roll=0.0, steer=0.0, steer_rate=0.0, fall_angle=math.pi / 4,
+                     steer_limit=1.4):
     """Run a torque-free headless simulation; return a dict summarising it.
 
-    The run ends early when |roll| exceeds fall_angle [rad] (a fall) or the model cannot be
+    The run ends early when |roll| exceeds fall_angle [rad] or |steer| steer_limit [rad] (a
+    fall: fall_reason 'roll' or 'steer') or the model cannot be
     evaluated any more.  parameters: a bicycle file, a mapping or None (the benchmark).
 
     Initial conditions in the model's (Moore) signs.
     Keys: duration_s, steps, wall_s, real_time_factor, backend, final (state by name),
     max_abs_roll_rad, max_abs_steer_rad, distance_m, energy_relative_change,
-    max_holonomic_residual_m, max_nonholonomic_residual_m_s, fell, fall_time_s.
+    max_holonomic_residual_m, max_nonholonomic_residual_m_s, fell, fall_time_s, fall_reason
+    ('roll', 'steer', 'diverged' or None), error (the integration error's message or None),
+    max_abs_energy_relative_change (over the samples, every SAMPLE_PERIOD and the last state).
     """
     from bicycle_sim.dynamics import names
     from bicycle_sim.dynamics.simulator import Simulator
@@ -39,12 +58,12 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     rate = rate_of_step(dt)
     sample = max(1, int(round(SAMPLE_PERIOD / dt)))
     settings = dict(st.defaults(), rate_hz=rate, publish_rate_hz=rate / sample,
-                    fall_angle=fall_angle)
+                    fall_angle=fall_angle, steer_limit=steer_limit)
     loop = SimulationLoop(sim, settings, reset=False)
     n_total = int(round(duration / dt))
     e0 = sim.energy()
     stats = {'roll': 0.0, 'steer': 0.0, 'hol': 0.0, 'nh': 0.0, 'distance': 0.0,
-             'last': (sim.q[names.X], sim.q[names.Y])}
+             'last': (sim.q[names.X], sim.q[names.Y]), 'energy': 0.0}
 
     def on_sample(*_):
         q = sim.q
@@ -55,8 +74,9 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
         stats['last'] = (x, y)
         hol, nh = sim.constraint_residuals()
         stats['hol'], stats['nh'] = max(stats['hol'], hol), max(stats['nh'], nh)
+        stats['energy'] = max(stats['energy'], abs(sim.energy() - e0) / abs(e0))
 
-    loop.on_publish = loop.on_fall = on_sample
+    loop.on_publish = loop.on_fall = loop.on_diverge = on_sample
     start = time.perf_counter()
     while sim.steps < n_total and loop.running:
         loop.tick(min(n_total - sim.steps, loop.ticks_to_publication()))
@@ -77,6 +97,10 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
         'max_nonholonomic_residual_m_s': stats['nh'],
         'fell': fell,
         'fall_time_s': sim.time if fell else None,
+        'fall_reason': (loop.fall_reason if loop.fallen else 'diverged' if loop.diverged
+                        else None),
+        'error': None if loop.error is None else str(loop.error),
+        'max_abs_energy_relative_change': stats['energy'],
     }
 
 
@@ -94,17 +118,24 @@ def format_summary(s):
         f"energy change {s['energy_relative_change']:.2e} (relative); max constraint "
         f"residuals: holonomic {s['max_holonomic_residual_m']:.1e} m, nonholonomic "
         f"{s['max_nonholonomic_residual_m_s']:.1e} m/s",
-        f"fell: at t = {s['fall_time_s']:.3f} s" if s['fell'] else 'fell: no',
+        f"fell: at t = {s['fall_time_s']:.3f} s ({_reason(s)})" if s['fell'] else 'fell: no',
     ]
     return '\n'.join(lines)
+
+
+def _reason(s):
+    return {'roll': '|roll| beyond the fall angle', 'steer': '|steer| beyond the steer limit'}.get(
+        s.get('fall_reason'), s.get('error') or s.get('fall_reason'))
 
 
 def add_parser(subparsers):
     """Register the verb."""
     sim = subparsers.add_parser('simulate', help='headless simulation (no ROS graph); initial '
                                 'conditions in REP-103 signs, as the node parameters')
-    sim.add_argument('--duration', type=positive_float, default=10.0, help='[s] (10)')
-    sim.add_argument('--dt', type=positive_float, default=0.001, help='step [s] (0.001)')
+    sim.add_argument('--duration', type=_duration, default=10.0,
+                     help=f'[s], at most {MAX_DURATION:g} (10)')
+    sim.add_argument('--dt', type=bounded_float(*DT_RANGE, ' s'), default=0.001,
+                     help=f'step [s], {DT_RANGE[0]:g} to {DT_RANGE[1]:g} (0.001)')
     add_bicycle_argument(sim)
     sim.add_argument('--speed', type=finite_float, default=4.6, help='[m/s] (4.6)')
     sim.add_argument('--roll-rate', type=finite_float, default=0.5, help='[rad/s] (0.5)')
@@ -113,8 +144,13 @@ def add_parser(subparsers):
     sim.add_argument('--steer-rate', type=finite_float, default=0.0, help='[rad/s] (0)')
     sim.add_argument('--fall-angle', type=positive_float, default=math.pi / 4,
                      help='|roll| beyond this ends the run as a fall [rad] (pi/4)')
+    sim.add_argument('--steer-limit', type=bounded_float(0.01, math.pi, ' rad'), default=1.4,
+                     help='|steer| beyond this ends the run as a fall [rad], 0.01 to pi: the '
+                     'rolling constraints are singular at pi/2 (1.4)')
     sim.add_argument('--output', metavar='RUN.mcap',
-                     help="record the node's topics to this MCAP file")
+                     help="record the node's topics to this MCAP file (not overwritten "
+                     'unless --force)')
+    add_force_argument(sim)
     sim.add_argument('--torques', metavar='FILE.csv', help='torque commands: columns time [s], '
                      'roll_torque, rear_wheel_torque, steer_torque [N m, REP-103 signs]')
     sim.add_argument('--publish-rate', type=positive_float, default=100.0,
@@ -136,12 +172,13 @@ def run(args):
     summary = simulate_summary(duration=args.duration, dt=args.dt, parameters=args.bicycle,
                                speed=ic['speed'], roll_rate=ic['roll_rate'], roll=ic['roll'],
                                steer=ic['steer'], steer_rate=ic['steer_rate'],
-                               fall_angle=args.fall_angle)
+                               fall_angle=args.fall_angle, steer_limit=args.steer_limit)
     print(format_summary(summary))
     return 0
 
 
 def _record(args):
+    check_output(args.output, args.force, inputs=(args.bicycle, args.torques))
     from bicycle_sim.ros import headless   # the ROS message packages, not a node
     rate_hz = 1.0 / args.dt
     if abs(rate_hz - round(rate_hz)) > 1e-9 * rate_hz:
@@ -150,12 +187,25 @@ def _record(args):
     overrides = {'rate_hz': int(round(rate_hz)), 'initial_speed': args.speed,
                  'initial_roll_rate': args.roll_rate, 'initial_roll': args.roll,
                  'initial_steer': args.steer, 'initial_steer_rate': args.steer_rate,
-                 'fall_angle': args.fall_angle, 'publish_rate_hz': args.publish_rate}
+                 'fall_angle': args.fall_angle, 'steer_limit': args.steer_limit,
+                 'publish_rate_hz': args.publish_rate}
     if args.bicycle:
         overrides['bicycle'] = args.bicycle
-    result = headless.simulate_to_mcap(args.output, args.duration, overrides, args.torques,
-                                       progress=sys.stderr.isatty() and not args.quiet)
-    fell = f', fell at {result["fall_time_s"]:.3f} s' if result['fell'] else ''
-    print(f"wrote {result['output']}: {result['duration_s']:.3f} s simulated, "
+    # --force: record beside the old file and replace it only when the run is recorded
+    target = args.output
+    if os.path.isfile(target):
+        head, tail = os.path.split(target)
+        target = os.path.join(head, f'.{tail}.{os.getpid()}.partial.mcap')
+    try:
+        result = headless.simulate_to_mcap(target, args.duration, overrides, args.torques,
+                                           progress=sys.stderr.isatty() and not args.quiet)
+        if target != args.output:
+            os.replace(target, args.output)
+    finally:
+        if target != args.output and os.path.exists(target):
+            os.unlink(target)
+    fell = (f', fell at {result["fall_time_s"]:.3f} s ({result.get("fall_reason")})'
+            if result['fell'] else '')
+    print(f"wrote {args.output}: {result['duration_s']:.3f} s simulated, "
           f"{result['messages']} messages{fell}")
     return 0

@@ -12,8 +12,8 @@ Both work on the integrated state ``y`` = q1, q2, q3, q4, q6, q7, q8, u4, u6, u7
 
 import cmath
 import ctypes
-import importlib.util
 import math
+import types
 import warnings
 
 import numpy as np
@@ -26,6 +26,13 @@ from bicycle_sim.dynamics.names import DEPENDENT_SPEEDS, INDEPENDENT_SPEEDS, PIT
 _NYQ = len(Y_COORDINATES)
 NEWTON_MAX_ITER = 50
 NEWTON_STEP_TOL = 1e-10
+#: The accuracy check near the steer singularity (runtime.c: SINGULAR_GATE, ACCURACY_TOL):
+#: beyond max |ud / ui| > SINGULAR_GATE a step whose embedded third-order error estimate of the
+#: independent speeds exceeds ACCURACY_TOL * (1 + their magnitude) is refused with code 5.
+SINGULAR_GATE = 3.0
+ACCURACY_TOL = 5e-7
+#: Backend error code of a step refused by the accuracy check.
+ACCURACY_LOST = 5
 
 _ERRORS = {
     1: 'the pitch angle that keeps the front wheel on the ground could not be found '
@@ -33,6 +40,7 @@ _ERRORS = {
     2: 'the velocity constraints are singular in this configuration',
     3: 'the reduced mass matrix is singular in this configuration',
     4: 'the state became non-finite',
+    ACCURACY_LOST: 'the constraints are near-singular (steer near 90 degrees): accuracy lost',
 }
 
 
@@ -114,14 +122,18 @@ class CompiledBackend:
 
 
 def load_expressions(directory, complex_step=False):
-    """Load the generated Python expressions with real (math) or complex (cmath) functions."""
-    spec = importlib.util.spec_from_file_location(
-        f'bicycle_sim_model_expr_{"complex" if complex_step else "real"}',
-        directory / 'model_expr.py')
-    module = importlib.util.module_from_spec(spec)
+    """Load the generated Python expressions with real (math) or complex (cmath) functions.
+
+    The source is checked against the cache's manifest and the checked bytes are executed
+    (never a ``__pycache__`` file).
+    """
+    path = directory / 'model_expr.py'
+    source = codegen.read_verified(directory, 'model_expr.py')
+    module = types.ModuleType(f'bicycle_sim_model_expr_{"complex" if complex_step else "real"}')
+    module.__file__ = str(path)
     lib = cmath if complex_step else math
     module.sin, module.cos, module.sqrt = lib.sin, lib.cos, lib.sqrt
-    spec.loader.exec_module(module)
+    exec(compile(source, str(path), 'exec'), module.__dict__)   # noqa: S102 (verified bytes)
     return module
 
 
@@ -192,11 +204,24 @@ class NumpyBackend:
         err, ud = self._accelerations(q, u, T, Ad, Bm)
         return err, q, u, ud
 
-    def _derivative(self, y, q, T):
-        err, q, u, ud = self.evaluate(y, q, T)
-        if err:
-            return err, None
-        return 0, np.concatenate([u[list(Y_COORDINATES)], ud[list(INDEPENDENT_SPEEDS)]])
+    def _derivative(self, y, q, T, amplification=False):
+        """(error, dy) at y; with amplification, (error, dy, max |Bm|)."""
+        err, u, Ad, Bm = self._full_state(y, q)
+        if not err:
+            err, ud = self._accelerations(q, u, T, Ad, Bm)
+        dy = None if err else np.concatenate([u[list(Y_COORDINATES)],
+                                              ud[list(INDEPENDENT_SPEEDS)]])
+        if amplification:
+            return err, dy, None if err else float(np.max(np.abs(Bm)))
+        return err, dy
+
+    @staticmethod
+    def _accuracy_lost(k4, k5, yn, dt, amp):
+        """runtime.c accuracy_lost: the embedded third-order estimate near the singularity."""
+        if not amp > SINGULAR_GATE:
+            return False
+        e = dt / 6.0 * np.max(np.abs(k4[_NYQ:] - k5[_NYQ:]))
+        return not e <= ACCURACY_TOL * (1.0 + np.max(np.abs(yn[_NYQ:])))
 
     def bind(self, y, q5, T, q, u):
         """Bind the state arrays that :meth:`step` advances in place.
@@ -210,11 +235,12 @@ class NumpyBackend:
         """Advance the bound y, q5 by n RK4 steps; return (error code, steps done)."""
         y, q5, T, q_out, u_out = self._bound
         q = np.zeros(8, dtype=self._dtype)
+        q[PITCH] = q5[0]
+        err, k1 = self._derivative(y, q, T)
+        if err:
+            return err, 0
         for s in range(n):
-            q[PITCH] = q5[0]
-            err, k1 = self._derivative(y, q, T)
-            if not err:
-                err, k2 = self._derivative(y + 0.5 * dt * k1, q, T)
+            err, k2 = self._derivative(y + 0.5 * dt * k1, q, T)
             if not err:
                 err, k3 = self._derivative(y + 0.5 * dt * k2, q, T)
             if not err:
@@ -228,8 +254,15 @@ class NumpyBackend:
                 return err, s
             if not np.all(np.isfinite(yn)):
                 return 4, s
+            q5_new = q[PITCH]
+            err, k5, amp = self._derivative(yn, q, T, amplification=True)
+            if not err and self._accuracy_lost(k4, k5, yn, dt, amp):
+                return ACCURACY_LOST, s
             y[:] = yn
-            q5[0] = q[PITCH]
+            q5[0] = q5_new
+            if err:   # as if it were the next step's k1
+                return err, s + 1
+            k1 = k5
         err, q, u, _ = self.evaluate(y, q, T, accelerations=False)
         if not err:
             q_out[:], u_out[:] = q, u

@@ -20,17 +20,22 @@ The cache directory is ``$BICYCLE_SIM_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME
 else ``~/.cache/bicycle_sim``.  Nothing here imports sympy unless the cache must be built.
 """
 
+import atexit
+import errno
 import functools
 import hashlib
 import importlib.metadata
+import json
 import os
 import pathlib
 import platform
 import shutil
+import stat
 import subprocess
 import sys
 import tempfile
 import time
+import warnings
 
 from bicycle_sim.errors import BuildError
 
@@ -96,20 +101,6 @@ def compiled_key(compiler):
     digest.update(' '.join(CFLAGS).encode())
     digest.update(platform.machine().encode())
     return digest.hexdigest()[:16]
-
-
-def model_dir():
-    """Directory of the current model's cached artefacts."""
-    return cache_root() / model_key()
-
-
-def _atomic_write(path, text):
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with tempfile.NamedTemporaryFile('w', dir=path.parent, delete=False,
-                                     suffix='.tmp') as tmp:
-        tmp.write(text)
-    os.chmod(tmp.name, 0o644)
-    os.replace(tmp.name, path)
 
 
 # --------------------------------------------------------------------------------------------
@@ -195,48 +186,216 @@ def generate_sources(model):
 
 
 # --------------------------------------------------------------------------------------------
-# Cache management
+# Cache management: where the cache is, manifests, atomic installation
+
+MANIFEST = 'manifest.json'
+#: The files of the two kinds of cache unit (each a directory with its manifest).
+EXPRESSION_FILES = ('model_expr.c', 'model_expr.py')
+_private_root = None   # the process's private cache (see cache_dir), created on demand
+_refused = set()       # configured roots refused in this process (warned once each)
 
 
-def ensure_expressions(verbose=False):
-    """Make sure the generated sources exist in the cache; return their directory."""
-    directory = model_dir()
-    c_path, py_path = directory / 'model_expr.c', directory / 'model_expr.py'
-    if c_path.exists() and py_path.exists():
-        return directory
+def _untrusted(path, follow):
+    """Why the directory ``path`` must not be used (None if it is owned and private)."""
+    st = os.stat(path) if follow else os.lstat(path)
+    if not stat.S_ISDIR(st.st_mode):
+        return 'is not a directory'
+    if st.st_uid != os.getuid():
+        return (f'is owned by uid {st.st_uid}, not by this user (uid {os.getuid()}), who '
+                'could run code in this process')
+    if st.st_mode & (stat.S_IWGRP | stat.S_IWOTH):
+        return (f'is writable by group or others (mode {stat.S_IMODE(st.st_mode):#o}), who '
+                'could run code in this process')
+    return None
+
+
+def _private_cache():
+    global _private_root
+    if _private_root is None or not _private_root.is_dir():
+        _private_root = pathlib.Path(tempfile.mkdtemp(prefix='bicycle_sim-cache-'))  # 0700
+        atexit.register(_remove_private, _private_root, os.getpid())
+    return _private_root
+
+
+def _remove_private(path, pid):
+    if os.getpid() == pid:
+        shutil.rmtree(path, ignore_errors=True)
+
+
+def _fall_back(root, reason):
+    """Refuse ``root`` for the rest of the process; return the private cache."""
+    _refused.add(root)
+    private = _private_cache()
+    warnings.warn(f'bicycle_sim: the code cache directory {root} {reason}; not using it. '
+                  f'Using a private temporary cache {private} for this process instead (the '
+                  'model is rebuilt, about 20 s). Fix the directory (chown, chmod go-w) or '
+                  'set BICYCLE_SIM_CACHE_DIR.', RuntimeWarning, stacklevel=3)
+    return private
+
+
+def cache_dir():
+    """The directory the cache is used in: :func:`cache_root`, created (0700) if missing, if
+    it is owned by this user and not writable by group or others; else (with one warning) a
+    private temporary directory, reused for the rest of the process."""
+    root = cache_root()
+    if root in _refused:
+        return _private_cache()
+    try:
+        root.mkdir(mode=0o700, parents=True, exist_ok=True)
+        reason = _untrusted(root, follow=True)
+    except OSError as exc:
+        reason = f'cannot be written ({exc})'
+    return root if reason is None else _fall_back(root, reason)
+
+
+def model_dir():
+    """Directory of the current model's cached expressions."""
+    return cache_dir() / model_key()
+
+
+def _manifest(directory):
+    """The {file name: sha256} of a unit's manifest (ValueError if it is not trustworthy)."""
+    path = directory / MANIFEST
+    st = os.lstat(path)
+    if not stat.S_ISREG(st.st_mode) or st.st_uid != os.getuid() or st.st_mode & 0o022:
+        raise ValueError(f'{path} is not a private regular file of this user')
+    files = json.loads(path.read_bytes())['files']
+    if not isinstance(files, dict):
+        raise ValueError(f'{path} lists no files')
+    return files
+
+
+def _sha256(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _check_unit(directory, names):
+    """None if ``directory`` holds the files ``names`` as its manifest lists them, 'missing'
+    if it does not exist, else what is wrong (naming the file)."""
+    try:
+        reason = _untrusted(directory, follow=False)
+    except FileNotFoundError:
+        return 'missing'
+    if reason:
+        return f'{directory} {reason}'
+    try:
+        files = _manifest(directory)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        return f'{directory / MANIFEST} is missing or invalid ({exc})'
+    for name in names:
+        path = directory / name
+        try:
+            regular = stat.S_ISREG(os.lstat(path).st_mode)
+            if not regular or files.get(name) != _sha256(path):
+                return f'{path} does not match the sha256 in {MANIFEST}'
+        except OSError as exc:
+            return f'{path} cannot be read ({exc})'
+    return None
+
+
+def read_verified(directory, name):
+    """The bytes of the cached artefact ``directory/name``, checked against its manifest."""
+    data = (directory / name).read_bytes()
+    try:
+        expected = _manifest(directory).get(name)
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise BuildError(f'{directory / MANIFEST} is missing or invalid ({exc})') from exc
+    if hashlib.sha256(data).hexdigest() != expected:
+        raise BuildError(f'{directory / name} does not match the sha256 in {MANIFEST}')
+    return data
+
+
+def _install(built, final, names):
+    """Move the complete directory ``built`` to ``final`` atomically (replacing a bad one)."""
+    for _ in range(5):
+        try:
+            os.rename(built, final)   # atomic; fails if final exists and is not empty
+            return
+        except OSError as exc:
+            if exc.errno not in (errno.EEXIST, errno.ENOTEMPTY, errno.ENOTDIR):
+                raise
+        if _check_unit(final, names) is None:
+            return   # another process has just installed a good one
+        stale = final.with_name(f'.stale-{final.name}-{os.getpid()}-{time.monotonic_ns()}')
+        try:
+            os.rename(final, stale)
+        except FileNotFoundError:
+            continue
+        shutil.rmtree(stale, ignore_errors=True)
+    raise BuildError(f'could not install {final}')
+
+
+def _ensure_unit(name, names, build):
+    """Return the cache directory ``name`` holding the files ``names``, verified against its
+    manifest; if it is missing or does not verify (warning naming the file), build it with
+    ``build(directory)`` in a new temporary directory and move that into place."""
+    while True:
+        root = cache_dir()
+        final = root / name
+        problem = _check_unit(final, names)
+        if problem is None:
+            return final
+        try:
+            built = pathlib.Path(tempfile.mkdtemp(prefix=f'.build-{name}-', dir=root))
+        except OSError as exc:
+            if root == _private_root:
+                raise BuildError(f'cannot write the private cache {root}: {exc}') from exc
+            _fall_back(root, f'cannot be written ({exc})')
+            continue
+        if problem != 'missing':
+            warnings.warn(f'bicycle_sim: {problem}; rebuilding it', RuntimeWarning,
+                          stacklevel=3)
+        try:
+            build(built)
+            manifest = {'files': {n: _sha256(built / n) for n in names}}
+            (built / MANIFEST).write_text(json.dumps(manifest, indent=1, sort_keys=True))
+            _install(built, final, names)
+        finally:
+            shutil.rmtree(built, ignore_errors=True)   # nothing left once moved
+        return final
+
+
+def _build_expressions(directory, verbose):
     from bicycle_sim.dynamics.model import WhippleModel
     start = time.perf_counter()
     model = WhippleModel()
     derived = time.perf_counter()
     c_src, py_src = generate_sources(model)
-    _atomic_write(c_path, c_src)
-    _atomic_write(py_path, py_src)
+    for name, text in zip(EXPRESSION_FILES, (c_src, py_src)):
+        (directory / name).write_text(text)
     if verbose:
         print(f'derived the equations of motion in {derived - start:.1f} s, '
-              f'generated code in {time.perf_counter() - derived:.1f} s -> {directory}',
-              file=sys.stderr)
-    return directory
+              f'generated code in {time.perf_counter() - derived:.1f} s', file=sys.stderr)
 
 
-def ensure_library(compiler, verbose=False):
-    """Build (if needed) the compiled library; return its path."""
-    directory = ensure_expressions(verbose=verbose)
-    lib = directory / f'model-{compiled_key(compiler)}.so'
-    if lib.exists():
-        return lib
+def ensure_expressions(verbose=False):
+    """Make sure the generated sources are in the cache (verified); return their directory."""
+    return _ensure_unit(model_key(), EXPRESSION_FILES,
+                        functools.partial(_build_expressions, verbose=verbose))
+
+
+def _build_library(directory, compiler, lib_name, verbose):
+    expressions = ensure_expressions(verbose=verbose)
     source = directory / 'model.c'
-    _atomic_write(source, (directory / 'model_expr.c').read_text()
-                  + '\n' + RUNTIME_SOURCE.read_text())
-    tmp = lib.with_suffix(f'.{os.getpid()}.tmp')
+    source.write_bytes(read_verified(expressions, 'model_expr.c') + b'\n'
+                       + RUNTIME_SOURCE.read_bytes())
     start = time.perf_counter()
-    cmd = [compiler, *CFLAGS, '-o', str(tmp), str(source), '-lm']
+    cmd = [compiler, *CFLAGS, '-o', str(directory / lib_name), str(source), '-lm']
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise BuildError(f'compiling {source} failed ({" ".join(cmd)}):\n{proc.stderr}')
-    os.replace(tmp, lib)
     if verbose:
-        print(f'compiled {lib.name} in {time.perf_counter() - start:.1f} s', file=sys.stderr)
-    return lib
+        print(f'compiled {lib_name} in {time.perf_counter() - start:.1f} s', file=sys.stderr)
+
+
+def ensure_library(compiler, verbose=False):
+    """Build (if needed) the compiled library; return its path (verified)."""
+    key = compiled_key(compiler)
+    lib_name = f'model-{key}.so'
+    unit = _ensure_unit(f'model-{key}', ('model.c', lib_name),
+                        functools.partial(_build_library, compiler=compiler,
+                                          lib_name=lib_name, verbose=verbose))
+    return unit / lib_name
 
 
 def generate(verbose=True):

@@ -29,8 +29,12 @@ _Z_IN_Y = tuple(INTEGRATED_INDEX[name] for name in LINEAR_STATE)
 _RATES = [ROLL_RATE, STEER_RATE]
 
 
-def jacobian(complex_backend, rear_wheel_radius, speed):
-    """Return the 4x4 state matrix of (roll, steer, roll_rate, steer_rate) at ``speed``."""
+def jacobian(complex_backend, rear_wheel_radius, speed, pitch=0.0):
+    """Return the 4x4 state matrix of (roll, steer, roll_rate, steer_rate) at ``speed``.
+
+    ``pitch`` is the Newton start of the pitch solve (the upright pitch: from 0 Newton can
+    converge on another branch for a steep steer axis).
+    """
     y0 = np.zeros(len(INTEGRATED_STATE), dtype=complex)
     # upright: speed = -rr u6 (pitch rate is zero)
     y0[INTEGRATED_INDEX['rear_wheel_rate']] = -speed / rear_wheel_radius
@@ -40,6 +44,7 @@ def jacobian(complex_backend, rear_wheel_radius, speed):
         y = y0.copy()
         y[k] += 1j * COMPLEX_STEP
         q = np.zeros(len(COORDINATE_NAMES), dtype=complex)
+        q[COORDINATE_NAMES.index('pitch')] = pitch
         err, q, u, ud = complex_backend.evaluate(y, q, T)
         if err:
             raise RuntimeError(f'linearisation failed at speed {speed} m/s (error {err})')

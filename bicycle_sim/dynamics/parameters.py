@@ -28,11 +28,18 @@ to value whose names are those of one parameterisation (which one is inferred fr
 Every input is validated before use and all problems are reported together in one
 :class:`ParameterError`: unreadable files, YAML syntax errors, unknown or duplicate keys,
 missing parameters, non-numeric or non-finite values, non-positive masses, radii, wheelbase and
-gravity, a steer axis tilt outside (-pi/2, pi/2), overlapping wheels, and inertia tensors that
-are not positive definite or violate the triangle inequality.
+gravity, a steer axis tilt outside (-pi/2, pi/2), overlapping wheels, inertia tensors that
+are not positive definite or violate the triangle inequality, and a geometry without a valid
+upright configuration (:func:`~bicycle_sim.dynamics.tables.upright_problems`: the pitch that
+puts the front wheel on the ground ahead of the rear one outside (-pi/2, pi/2), or a mass
+centre below the ground).
 
-This module imports only the standard library, PyYAML and :mod:`bicycle_sim.dynamics.tables`,
-so it is cheap to import.
+Files larger than :data:`MAX_FILE_BYTES`, YAML anchors and aliases, and nesting deeper than
+:data:`MAX_YAML_DEPTH` are refused before anything is expanded; values quoted in problem
+descriptions are cut to :data:`MAX_QUOTED` characters.
+
+This module imports only the standard library, :mod:`bicycle_sim.dynamics.tables` and
+:mod:`bicycle_sim.dynamics.yaml_files` (PyYAML), so it is cheap to import.
 """
 
 from collections.abc import Mapping
@@ -44,17 +51,21 @@ from pathlib import Path
 import sys
 from typing import Any, Union
 
-import yaml
-
 from bicycle_sim.dynamics.tables import (
     BENCHMARK_DESCRIPTIONS, BENCHMARK_PARAMETERS, benchmark_to_moore, BODIES, DESCRIPTIONS,
     guess_parameterisation, inertia_problem, MOORE_DESCRIPTIONS, MOORE_PARAMETERS, NAMES,
-    PARAMETERISATIONS, POSITIVE, WHEEL_GEOMETRY, wheel_spacing)
+    PARAMETERISATIONS, POSITIVE, upright_problems, WHEEL_GEOMETRY, wheel_spacing)
+from bicycle_sim.dynamics.yaml_files import (
+    clipped as _clipped, MAX_FILE_BYTES, MAX_QUOTED, MAX_YAML_DEPTH, quoted as _quoted,
+    read_yaml as _read_yaml, where as _where)
 from bicycle_sim.errors import ParameterError
 
 __all__ = [
     'BENCHMARK_DESCRIPTIONS',
     'BENCHMARK_PARAMETERS',
+    'MAX_FILE_BYTES',
+    'MAX_QUOTED',
+    'MAX_YAML_DEPTH',
     'MOORE_DESCRIPTIONS',
     'MOORE_PARAMETERS',
     'PARAMETERISATIONS',
@@ -143,7 +154,7 @@ def load_parameters(source: ParameterSource = None) -> dict[str, float]:
                 'the parameter names match neither parameterisation; expected the names of '
                 f'MOORE_PARAMETERS ({", ".join(MOORE_PARAMETERS)}) or of BENCHMARK_PARAMETERS '
                 f'({", ".join(BENCHMARK_PARAMETERS)}), got '
-                f'{", ".join(repr(key) for key in content) or "no parameters"}')
+                f'{_listed(content) or "no parameters"}')
     else:
         parameterisation, values, structure_problems = _unpack(content, lines, label)
         problems += structure_problems
@@ -205,67 +216,6 @@ def bicycle_file(name: str) -> Path:
                             + '\n'.join(f'  {candidate}' for candidate in tried))
 
 
-def _where(source: str | None, line: int | str | None = None) -> str:
-    """Return the ``path:line: `` prefix of a problem (empty when the source is unknown)."""
-    if source is None:
-        return ''
-    return f'{source}:{line}: ' if line else f'{source}: '
-
-
-def _read_yaml(path: Path) -> tuple[Any, dict[str, int], list[str]]:
-    """Parse a parameter file.
-
-    Returns the parsed content, the line of each top-level and ``parameters`` key (keyed
-    ``'parameterisation'``, ``'parameters.w'``, ...), and the duplicate keys found.  Raises
-    :class:`ParameterError` if the file cannot be read or parsed.
-    """
-    label = str(path)
-    try:
-        text = path.read_text(encoding='utf-8')
-    except FileNotFoundError:
-        raise ParameterError([f'{label}: file not found'], label) from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ParameterError([f'{label}: cannot read the file: {error}'], label) from None
-    loader = yaml.SafeLoader(text)
-    try:
-        node = loader.get_single_node()
-        content = None if node is None else loader.construct_document(node)
-    except yaml.MarkedYAMLError as error:
-        mark = error.problem_mark or error.context_mark
-        line = f'{mark.line + 1}:{mark.column + 1}' if mark else None
-        reason = '; '.join(part for part in (error.context, error.problem) if part)
-        raise ParameterError([f'{_where(label, line)}YAML syntax error: {reason}'],
-                             label) from None
-    except yaml.YAMLError as error:
-        raise ParameterError([f'{label}: YAML error: {error}'], label) from None
-    finally:
-        loader.dispose()
-
-    lines: dict[str, int] = {}
-    problems: list[str] = []
-
-    def record(mapping_node, prefix):
-        for key_node, _ in mapping_node.value:
-            if not isinstance(key_node, yaml.ScalarNode):
-                continue
-            key = prefix + key_node.value
-            line = key_node.start_mark.line + 1
-            if key in lines:
-                problems.append(f'{_where(label, line)}{key}: duplicate key (first on line '
-                                f'{lines[key]}); each key may appear only once')
-            else:
-                lines[key] = line
-
-    if isinstance(node, yaml.MappingNode):
-        record(node, '')
-        # The parameters the constructor kept: those of the last 'parameters' key.
-        kept = [value_node for key_node, value_node in node.value
-                if isinstance(key_node, yaml.ScalarNode) and key_node.value == 'parameters']
-        if kept and isinstance(kept[-1], yaml.MappingNode):
-            record(kept[-1], 'parameters.')
-    return content, lines, problems
-
-
 def _unpack(content: Any, lines: Mapping[str, int], source: str | None
             ) -> tuple[str | None, Mapping[str, Any] | None, list[str]]:
     """Check the structure of a parameter file's content.
@@ -287,7 +237,7 @@ def _unpack(content: Any, lines: Mapping[str, int], source: str | None
     for key in content:
         if key not in _TOP_LEVEL_KEYS:
             problems.append(f'{_where(source, lines.get(str(key)))}unknown top-level key '
-                            f'{key!r}{_suggestion(key, _TOP_LEVEL_KEYS)}; allowed: '
+                            f'{_quoted(key)}{_suggestion(key, _TOP_LEVEL_KEYS)}; allowed: '
                             f'{", ".join(_TOP_LEVEL_KEYS)}')
 
     values = content.get('parameters')
@@ -296,8 +246,8 @@ def _unpack(content: Any, lines: Mapping[str, int], source: str | None
                         'parameter name to value)')
         values = None
     elif not isinstance(values, Mapping):
-        problems.append(f'{_where(source, lines.get("parameters"))}parameters = {values!r}: '
-                        'must be a mapping of parameter name to value')
+        problems.append(f'{_where(source, lines.get("parameters"))}parameters = '
+                        f'{_quoted(values)}: must be a mapping of parameter name to value')
         values = None
 
     parameterisation = content.get('parameterisation')
@@ -307,7 +257,7 @@ def _unpack(content: Any, lines: Mapping[str, int], source: str | None
         if 'parameterisation' not in content:
             problem = f"{where}missing top-level key 'parameterisation'; allowed: {allowed}"
         else:
-            problem = f'{where}parameterisation = {parameterisation!r}: allowed: {allowed}'
+            problem = f'{where}parameterisation = {_quoted(parameterisation)}: allowed: {allowed}'
         parameterisation = None if values is None else guess_parameterisation(values)
         if parameterisation is not None:
             problem += (f' (the parameters are checked as {parameterisation!r}, whose names '
@@ -316,9 +266,18 @@ def _unpack(content: Any, lines: Mapping[str, int], source: str | None
     return parameterisation, values, problems
 
 
+def _listed(keys, count: int = 10) -> str:
+    """Return the first ``count`` keys, quoted, and how many more there are."""
+    keys = list(keys)
+    shown = ', '.join(_quoted(key) for key in keys[:count])
+    return shown + (f' and {len(keys) - count} more' if len(keys) > count else '')
+
+
 def _suggestion(key: Any, names) -> str:
     """Return ``' (did you mean ...?)'`` for close names, or an empty string."""
-    close = difflib.get_close_matches(str(key), names, n=3, cutoff=0.6)
+    if not isinstance(key, str) or len(key) > 2 * MAX_QUOTED:
+        return ''
+    close = difflib.get_close_matches(key, names, n=3, cutoff=0.6)
     if not close:
         close = [name for name in names if name.lower() == str(key).lower()]
     return f' (did you mean {" or ".join(repr(name) for name in close)}?)' if close else ''
@@ -346,6 +305,10 @@ def _as_number(value: Any) -> tuple[float | None, str | None]:
     return number, None
 
 
+#: Largest magnitude of any parameter in SI units (a bicycle is not kilometres long).
+MAX_MAGNITUDE = 1.0e6
+
+
 def _value_problems(values: Mapping[str, Any], parameterisation: str, key_prefix: str,
                     lines: Mapping[str, int], source: str | None) -> list[str]:
     """Check the names, types and physical plausibility of a flat parameter mapping."""
@@ -355,8 +318,8 @@ def _value_problems(values: Mapping[str, Any], parameterisation: str, key_prefix
 
     def report(key, message, show_value=True):
         where = _where(source, lines.get(f'{key_prefix}{key}'))
-        shown = f' = {values[key]!r}' if show_value else ''
-        problems.append(f'{where}{key_prefix}{key}{shown}: {message}')
+        shown = f' = {_quoted(values[key])}' if show_value else ''
+        problems.append(f'{where}{_clipped(f"{key_prefix}{key}")}{shown}: {message}')
 
     for key in values:
         if key not in names:
@@ -378,6 +341,9 @@ def _value_problems(values: Mapping[str, Any], parameterisation: str, key_prefix
         value, error = _as_number(values[name])
         if error:
             report(name, f'{error} ({descriptions[name]})')
+        elif abs(value) > MAX_MAGNITUDE:   # the model's arithmetic would overflow
+            report(name, f'must be at most {MAX_MAGNITUDE:g} in magnitude, in SI units '
+                         f'({descriptions[name]})')
         else:
             number[name] = value
 
@@ -402,12 +368,15 @@ def _value_problems(values: Mapping[str, Any], parameterisation: str, key_prefix
 
     spacing = wheel_spacing(number, parameterisation)
     if spacing is not None and not spacing[0] > spacing[1]:
-        shown = ', '.join(f'{key_prefix}{name} = {values[name]!r}'
+        shown = ', '.join(f'{key_prefix}{name} = {_quoted(values[name])}'
                           for name in WHEEL_GEOMETRY[parameterisation])
         problems.append(
             f'{_where(source)}{shown}: the wheels overlap: the distance between the wheel '
             f'centres, {spacing[0]:.6g} m, must exceed the sum of the wheel radii, '
             f'{spacing[1]:.6g} m')
+    elif spacing is not None:
+        problems += [f'{_where(source)}{problem}'
+                     for problem in upright_problems(number, parameterisation, key_prefix)]
     return problems
 
 

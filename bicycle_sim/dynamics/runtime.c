@@ -12,7 +12,8 @@
  *     u = C ui,  u' = C ui' + c,  (C^T M C) ui' = C^T (F - M c).
  *
  * Return codes: 0 success, 1 pitch did not converge, 2 singular constraint Jacobian,
- * 3 singular reduced mass matrix, 4 non-finite state.
+ * 3 singular reduced mass matrix, 4 non-finite state, 5 accuracy lost near the steer
+ * singularity (see accuracy_lost).
  */
 #include <string.h>
 
@@ -27,6 +28,14 @@ static const int YQ[7] = {0, 1, 2, 3, 5, 6, 7}; /* q index of y[0..6] */
 
 #define NEWTON_MAX_ITER 50
 #define NEWTON_STEP_TOL 1e-10 /* quadratic convergence: the last step leaves ~1e-20 */
+/* The steer singularity: the rolling constraints are singular when the front wheel's heading
+ * is perpendicular to the rear frame's (|steer| = pi/2 upright), where the dependent speeds
+ * grow like tan(steer) of the independent ones.  SINGULAR_GATE bounds max |ud / ui| (0.86
+ * upright and straight, 3 at |steer| ~ 1.3 rad upright); beyond it a step whose embedded
+ * third-order error estimate of the independent speeds exceeds ACCURACY_TOL (relative to
+ * 1 + their magnitude) is refused (code 5).  Measured in README ("The steer singularity"). */
+#define SINGULAR_GATE 3.0
+#define ACCURACY_TOL 5e-7
 
 int bs_solve_pitch(const double *p, double *q)
 {
@@ -195,15 +204,22 @@ static int accelerations(const double *p, const double *q, const double *u, cons
     return 0;
 }
 
-/* State derivative dy[10] at y; q[8] in/out (q[4] is the pitch warm start). */
-static int derivative(const double *p, const double *y, const double *T, double *q,
-                      double *dy)
+/* State derivative dy[10] at y; q[8] in/out (q[4] is the pitch warm start); if amp is not
+ * NULL it receives max |Bm| (how much the constraints amplify the independent speeds). */
+static int derivative_amp(const double *p, const double *y, const double *T, double *q,
+                          double *dy, double *amp)
 {
     double u[NQ], ud[NQ];
     constraint_solution cs;
     int err = full_state(p, y, q, u, &cs);
     if (err)
         return err;
+    if (amp != NULL) {
+        *amp = 0.0;
+        for (int i = 0; i < ND * NI; ++i)
+            if (!(fabs(cs.Bm[i]) <= *amp))
+                *amp = fabs(cs.Bm[i]);
+    }
     err = accelerations(p, q, u, T, &cs, ud);
     if (err)
         return err;
@@ -212,6 +228,33 @@ static int derivative(const double *p, const double *y, const double *T, double 
     for (int k = 0; k < NI; ++k)
         dy[7 + k] = ud[IND[k]];
     return 0;
+}
+
+static int derivative(const double *p, const double *y, const double *T, double *q,
+                      double *dy)
+{
+    return derivative_amp(p, y, T, q, dy, NULL);
+}
+
+/*
+ * Near the steer singularity (amp > SINGULAR_GATE): is the step y -> yt inaccurate?  k5 is
+ * the derivative at yt (the next step's k1); with it, b = (1/6, 1/3, 1/3, 0, 1/6) is an
+ * embedded third-order solution, and dt/6 (k4 - k5) the difference from the RK4 one.
+ */
+static int accuracy_lost(const double *k4, const double *k5, const double *yt, double dt,
+                         double amp)
+{
+    if (!(amp > SINGULAR_GATE))
+        return 0;
+    double e = 0.0, scale = 1.0;
+    for (int i = 7; i < NY; ++i) {
+        double d = fabs(k4[i] - k5[i]);
+        if (!(d <= e))
+            e = d;
+        if (1.0 + fabs(yt[i]) > scale)
+            scale = 1.0 + fabs(yt[i]);
+    }
+    return !(dt / 6.0 * e <= ACCURACY_TOL * scale);
 }
 
 /* Consistent q[8], u[8] (and, if ud is not NULL, u'[8]) at y; q[4] in: pitch warm start. */
@@ -228,19 +271,23 @@ int bs_evaluate(const double *p, const double *y, const double *T, double *q, do
 /*
  * n classic fourth-order Runge-Kutta steps of size dt with constant torques T; then q_out,
  * u_out receive the consistent coordinates and speeds.  On failure y and *q5 keep the last
- * good state and the number of steps done is in *done.
+ * good state and the number of steps done is in *done.  The derivative at each new state is
+ * the next step's k1 and gives the accuracy check near the steer singularity (code 5: the
+ * step is not taken).
  */
 int bs_step(const double *p, double *y, double *q5, const double *T, double dt, long n,
             long *done, double *q_out, double *u_out)
 {
     double q[NQ] = {0};
-    double k1[NY], k2[NY], k3[NY], k4[NY], yt[NY];
+    double k1[NY], k2[NY], k3[NY], k4[NY], k5[NY], yt[NY];
     *done = 0;
     for (long s = 0; s < n; ++s) {
         int err;
-        q[4] = *q5;
-        if ((err = derivative(p, y, T, q, k1)))
-            return err;
+        if (s == 0) { /* later steps: k1 (and q) from the previous step's k5 */
+            q[4] = *q5;
+            if ((err = derivative(p, y, T, q, k1)))
+                return err;
+        }
         for (int i = 0; i < NY; ++i)
             yt[i] = y[i] + 0.5 * dt * k1[i];
         if ((err = derivative(p, yt, T, q, k2)))
@@ -263,9 +310,16 @@ int bs_step(const double *p, double *y, double *q5, const double *T, double dt, 
         for (int i = 0; i < NY; ++i)
             if (!isfinite(yt[i]))
                 return 4;
+        double q5_new = q[4], amp;
+        err = derivative_amp(p, yt, T, q, k5, &amp);
+        if (!err && accuracy_lost(k4, k5, yt, dt, amp))
+            return 5;
         memcpy(y, yt, sizeof yt);
-        *q5 = q[4];
+        *q5 = q5_new;
         *done = s + 1;
+        if (err) /* as if it were the next step's k1 */
+            return err;
+        memcpy(k1, k5, sizeof k5);
     }
     /* Consistent coordinates and speeds at the final state. */
     constraint_solution cs;

@@ -7,10 +7,11 @@ import numpy as np
 from bicycle_sim.dynamics import backend as _backend
 from bicycle_sim.dynamics import linearisation
 from bicycle_sim.dynamics import parameters as _parameters
+from bicycle_sim.dynamics import tables
 from bicycle_sim.dynamics.names import (
     COORDINATE_NAMES, INDEPENDENT_SPEEDS, INPUT_NAMES, INTEGRATED_INDEX, INTEGRATED_STATE, PITCH,
     PITCH_RATE, REAR_WHEEL_RATE, SPEED_NAMES, X_RATE, Y_COORDINATES, Y_RATE)
-from bicycle_sim.errors import IntegrationError
+from bicycle_sim.errors import IntegrationError, ParameterError
 
 _IND = list(INDEPENDENT_SPEEDS)
 _YQ = list(Y_COORDINATES)
@@ -26,15 +27,23 @@ _BODY_POINT = {body: POINT_NAMES.index(point) for body, point in (
     ('front_frame', 'front_frame_mass_centre'), ('front_wheel', 'front_wheel_centre'))}
 # The generated frames are C, D, E, F (bicycle_sim.dynamics.model.FRAMES), one per body.
 _BODY_FRAME = {body: i for i, body in enumerate(BODY_NAMES)}
+#: Largest n of a step() call (a C int); the largest |speed| [m/s] (and |rear_wheel_rate| rr),
+#: |roll_rate| and |steer_rate| [rad/s], and |x|, |y| [m] and |yaw| [rad] of reset().
+MAX_STEPS, MAX_SPEED, MAX_RATE, MAX_POSITION = 2**31 - 1, 1e3, 1e3, 1e9
+# Steps per backend call (about 5 ms compiled, a NumPy step takes milliseconds): signals such
+# as Ctrl-C are handled between calls.
+_CHUNK = {'compiled': 500, 'numpy': 1}
 
 
-def _finite(name, value):
+def _finite(name, value, bound=None, unit=''):
     try:
         value = float(value)
     except (TypeError, ValueError):
         raise ValueError(f'{name} must be a real number, got {value!r}') from None
     if not math.isfinite(value):
         raise ValueError(f'{name} must be finite, got {value!r}')
+    if bound is not None and not abs(value) <= bound:
+        raise ValueError(f'{name} must be in [-{bound:.6g}, {bound:.6g}]{unit}, got {value!r}')
     return value
 
 
@@ -78,12 +87,27 @@ class Simulator:
         self._backend.bind(self._y, self._q5, self._T, self._q, self._u)
         self._time = 0.0
         self._steps = 0
-        # Pitch of the upright bicycle steered straight ahead: the Newton start for reset().
+        self._chunk = _CHUNK.get(self._backend.name, 1)
+        # Pitch of the upright bicycle steered straight ahead, the Newton start for reset():
+        # Newton from the closed form (from 0 it can converge on another branch, e.g. with the
+        # front wheel behind the rear one for a steep steer axis), then the branch is checked.
         q = np.zeros(_NQ)
-        if self._backend.solve_pitch(q):
-            raise ValueError('the front wheel cannot touch the ground with these parameters')
+        q[PITCH] = tables.upright_pitch(self._parameters)
+        problem = ('the pitch that puts the front wheel on the ground was not found'
+                   if self._backend.solve_pitch(q) else self._configuration_problem(q))
+        if problem:
+            shown = ', '.join(f'{name} = {self._parameters[name]!r}'
+                              for name in tables.UPRIGHT_GEOMETRY['moore'])
+            raise ParameterError([f'{shown}: the bicycle has no valid upright configuration: '
+                                  f'{problem}'])
         self._nominal_pitch = float(q[PITCH])
         self.reset()
+
+    def _configuration_problem(self, q):
+        """Return why coordinates q are not a bicycle standing on the ground, or None."""
+        P = self._backend.geometry(q)[0].reshape(len(POINT_NAMES), 3)
+        return tables.configuration_problem(dict(zip(POINT_NAMES, P.tolist())), q[PITCH],
+                                            q[COORDINATE_NAMES.index('yaw')])
 
     # ----------------------------------------------------------------------------------
     # properties
@@ -149,8 +173,11 @@ class Simulator:
         speed [m/s] is the forward speed of the rear contact point along the heading (may be
         negative), rear_wheel_rate [rad/s] is u6; give at most one (neither: the wheels do not
         turn).  Angles in rad, rates in rad/s, positions in m.  Raises ValueError for
-        non-finite arguments, both speed and rear_wheel_rate, or a configuration in which the
-        front wheel cannot touch the ground; the previous state is then kept.
+        non-finite arguments, both speed and rear_wheel_rate, |speed| or |rear_wheel_rate| rr
+        above :data:`MAX_SPEED`, |roll_rate| or |steer_rate| above :data:`MAX_RATE`, |x|, |y|
+        or |yaw| above :data:`MAX_POSITION`, |roll| >= pi/2, or a configuration in which the
+        front wheel cannot touch the ground or a wheel or mass centre would be below it; the
+        previous state is then kept.
         """
         yv, q5, q, u = self._initial_state(speed, rear_wheel_rate, roll=roll, steer=steer,
                                            roll_rate=roll_rate, steer_rate=steer_rate, yaw=yaw,
@@ -168,11 +195,17 @@ class Simulator:
         if speed is not None and rear_wheel_rate is not None:
             raise ValueError('give speed or rear_wheel_rate, not both '
                              f'(got speed={speed!r}, rear_wheel_rate={rear_wheel_rate!r})')
-        values = {name: _finite(name, value) for name, value in (
-            ('roll', roll), ('steer', steer), ('roll_rate', roll_rate),
-            ('steer_rate', steer_rate), ('yaw', yaw), ('x', x), ('y', y))}
-        speed = None if speed is None else _finite('speed', speed)
-        wheel = 0.0 if rear_wheel_rate is None else _finite('rear_wheel_rate', rear_wheel_rate)
+        values = {name: _finite(name, value, bound, unit) for name, value, bound, unit in (
+            ('roll', roll, None, ''), ('steer', steer, None, ''),
+            ('roll_rate', roll_rate, MAX_RATE, ' rad/s'),
+            ('steer_rate', steer_rate, MAX_RATE, ' rad/s'), ('yaw', yaw, MAX_POSITION, ' rad'),
+            ('x', x, MAX_POSITION, ' m'), ('y', y, MAX_POSITION, ' m'))}
+        if not abs(values['roll']) < math.pi / 2.0:
+            raise ValueError(f'roll must be in (-pi/2, pi/2) rad, got {roll!r}')
+        speed = None if speed is None else _finite('speed', speed, MAX_SPEED, ' m/s')
+        wheel = 0.0 if rear_wheel_rate is None else _finite(
+            'rear_wheel_rate', rear_wheel_rate, MAX_SPEED / self._parameters['rr'],
+            f' rad/s ({MAX_SPEED:g} m/s at the rear wheel radius)')
         yv = np.zeros(_NY)   # the wheel angles are 0
         for name, value in values.items():
             yv[INTEGRATED_INDEX[name]] = value
@@ -183,6 +216,11 @@ class Simulator:
         if err:
             raise ValueError(f'no consistent configuration for roll={roll!r}, '
                              f'steer={steer!r}: {_backend.error_message(err)}')
+        problem = self._configuration_problem(q)
+        if problem:
+            raise ValueError(f'roll={roll!r}, steer={steer!r}: {problem}; roll must be in '
+                             '(-pi/2, pi/2) rad with every wheel and mass centre above the '
+                             'ground')
         if speed is not None:
             # The contact speed -rr (u5 + u6) is linear in u6 (u5 depends linearly on u4, u6,
             # u7): evaluate it at u6 = 0 and u6 = 1 and solve.
@@ -247,25 +285,55 @@ class Simulator:
     def step(self, n=1, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
         """Advance n steps of dt with constant torques [N m].
 
-        Signs as in :mod:`bicycle_sim.dynamics.names`.  Raises ValueError for n < 1 or
-        non-finite torques (nothing is changed) and :class:`bicycle_sim.errors.IntegrationError`
-        if the model cannot be evaluated (the bicycle has fallen flat or the state diverged);
-        the state is then the last good one.
+        Signs as in :mod:`bicycle_sim.dynamics.names`.  Raises ValueError for n outside
+        [1, :data:`MAX_STEPS`] or non-finite torques (nothing is changed) and
+        :class:`bicycle_sim.errors.IntegrationError` if the model cannot be evaluated (the
+        bicycle has fallen flat or the state diverged); the state is then the last good one.
+        Long calls run in chunks of a few milliseconds, between which signals are handled: a
+        KeyboardInterrupt (Ctrl-C) leaves the consistent state of the last whole step, with
+        steps and time counting the steps done.
         """
         if n.__class__ is not int and (isinstance(n, bool)
                                        or not isinstance(n, (int, np.integer))):
-            raise ValueError(f'n must be an integer >= 1, got {n!r}')
-        if n < 1:
-            raise ValueError(f'n must be an integer >= 1, got {n!r}')
+            raise ValueError(f'n must be an integer in [1, {MAX_STEPS}], got {n!r}')
+        if not 1 <= n <= MAX_STEPS:
+            raise ValueError(f'n must be an integer in [1, {MAX_STEPS}], got {n!r}')
         self._T[:] = self._torques(roll_torque, rear_wheel_torque, steer_torque)
-        err, done = self._backend.step(self._dt, n)
-        self._steps += done
-        self._time = self._steps * self._dt
+        err = self._advance(int(n))
         if err:
             # q and u were not updated: make them those of the last good state.
             _, q, u = self._consistent(self._y, self._q5)
             self._q[:], self._u[:] = q, u
             raise IntegrationError(err, _backend.error_message(err), self._time)
+
+    def _advance(self, n):
+        """Take n steps in backend calls of at most ``self._chunk`` steps; return the error.
+
+        An exception raised between or inside the calls (a signal handler's, e.g.
+        KeyboardInterrupt) is re-raised with steps, time, q and u those of the last whole step:
+        the compiled backend's count of its last call (``_done``) is -1 until the call ran and
+        is reset to -1 in the statement that counts it; a NumPy call is one step.
+        """
+        last = getattr(self._backend, '_done', None)
+        last = np.zeros(1, dtype=np.int64) if last is None else last
+        last[0], before = -1, None
+        try:
+            while n > 0:
+                last[0], before = -1, (None if self._chunk > 1 else self._y.copy())
+                err, done = self._backend.step(self._dt, min(n, self._chunk))
+                self._steps, n, before, last[0] = self._steps + done, n - done, None, -1
+                self._time = self._steps * self._dt
+                if err:
+                    return err
+            return 0
+        except BaseException:
+            self._steps += int(max(last[0], 0)) + (
+                before is not None and not np.array_equal(before, self._y))
+            self._time = self._steps * self._dt
+            err, q, u = self._consistent(self._y, self._q5.copy())
+            if not err:
+                self._q[:], self._u[:] = q, u
+            raise
 
     # ----------------------------------------------------------------------------------
     # evaluation
@@ -355,7 +423,8 @@ class Simulator:
 
     def _state_matrix(self, speed):
         """The state matrix A of :meth:`linear_model` at ``speed`` (a float)."""
-        return linearisation.jacobian(self._complex_backend(), self._parameters['rr'], speed)
+        return linearisation.jacobian(self._complex_backend(), self._parameters['rr'], speed,
+                                      self._nominal_pitch)
 
     def _complex_backend(self):
         """The NumPy backend with complex arithmetic (for complex-step derivatives), cached."""

@@ -103,7 +103,10 @@ def format_text(result):
 
 
 def plot(result, path):
-    """Write the eigenvalue plot (Meijaard et al. 2007 Fig. 3 style) to a PNG file ``path``."""
+    """Write the eigenvalue plot (Meijaard et al. 2007 Fig. 3 style) to a PNG file ``path``.
+
+    ValueError naming the file when it cannot be written.
+    """
     import matplotlib
     matplotlib.use('Agg')
     from matplotlib.figure import Figure
@@ -145,4 +148,7 @@ def plot(result, path):
     ax.legend(loc='lower left', fontsize=8)
     ax.grid(True, lw=0.3)
     fig.tight_layout()
-    fig.savefig(path, format='png')
+    try:
+        fig.savefig(path, format='png')
+    except OSError as exc:
+        raise ValueError(f'cannot write {path}: {exc.strerror or exc}') from None

@@ -34,6 +34,7 @@ from typing import Any, NamedTuple
 from bicycle_sim.errors import ParameterError
 
 __all__ = [
+    'ABOVE_GROUND',
     'BENCHMARK_DESCRIPTIONS',
     'BENCHMARK_PARAMETERS',
     'BODIES',
@@ -45,10 +46,15 @@ __all__ = [
     'PARAMETERISATIONS',
     'POSITIVE',
     'TRIANGLE_TOLERANCE',
+    'UPRIGHT_GEOMETRY',
     'WHEEL_GEOMETRY',
     'benchmark_to_moore',
+    'configuration_problem',
     'guess_parameterisation',
     'inertia_problem',
+    'upright_heights',
+    'upright_pitch',
+    'upright_problems',
     'wheel_spacing',
 ]
 
@@ -165,6 +171,12 @@ POSITIVE = {
 WHEEL_GEOMETRY = {
     'benchmark': ('w', 'rR', 'rF'),
     'moore': ('d1', 'd2', 'd3', 'rr', 'rf'),
+}
+
+#: The parameters that fix the upright configuration (pitch and mass centre heights).
+UPRIGHT_GEOMETRY = {
+    'benchmark': ('zB', 'zH'),
+    'moore': ('rr', 'rf', 'd1', 'd2', 'd3', 'l1', 'l2', 'l3', 'l4'),
 }
 
 
@@ -328,4 +340,96 @@ def inertia_problem(body: Body, number: Mapping[str, float], key_prefix: str) ->
         return (f'{shown}: the {body.name} inertia tensor violates the triangle inequality '
                 f'(principal moments {principal} [kg m^2]): the largest exceeds the sum of the '
                 f'other two by {excess:.3g}; each must be at most the sum of the other two')
+    return None
+
+
+def upright_pitch(moore: Mapping[str, float]) -> float:
+    """Return the pitch q5 [rad] of the upright bicycle steered straight ahead (closed form).
+
+    Upright and unsteered, the front wheel centre is D = d1 + d3 along c1 and d2 along c3 from
+    the rear wheel centre, and the constraint (front wheel on the ground) reads
+    d2 cos q5 - D sin q5 = rr - rf, i.e. L cos(q5 + phi) = rr - rf with L = hypot(D, d2) and
+    phi = atan2(D, d2).  Of its two solutions the one with the front wheel ahead of the rear
+    one (D cos q5 + d2 sin q5 = L sin(q5 + phi) > 0) is returned, in (-pi, pi].  For a
+    converted benchmark set it is the steer axis tilt lam.  The wheels must not overlap
+    (L > rr + rf, which :func:`wheel_spacing` checks), so a solution exists.
+    """
+    along, across = moore['d1'] + moore['d3'], moore['d2']
+    length = math.hypot(along, across)
+    ratio = max(-1.0, min(1.0, (moore['rr'] - moore['rf']) / length))
+    pitch = math.acos(ratio) - math.atan2(along, across)
+    return math.remainder(pitch, 2.0 * math.pi)
+
+
+def upright_heights(moore: Mapping[str, float], pitch: float) -> dict[str, float]:
+    """Heights above the ground [m] of the mass centres of the upright bicycle at ``pitch``.
+
+    Keys 'rear_frame_mass_centre' and 'front_frame_mass_centre' (the wheel centres are at
+    rr and rf).  A vector a c1 + b c3 rises by a sin(pitch) - b cos(pitch) (z is down).
+    """
+    sin, cos = math.sin(pitch), math.cos(pitch)
+    return {'rear_frame_mass_centre': moore['rr'] + moore['l1'] * sin - moore['l2'] * cos,
+            'front_frame_mass_centre': moore['rf'] + moore['l3'] * sin - moore['l4'] * cos}
+
+
+def upright_problems(number: Mapping[str, float], parameterisation: str,
+                     key_prefix: str = '') -> list[str]:
+    """Return why the upright bicycle has no valid configuration (empty if it has one).
+
+    Valid: the pitch of :func:`upright_pitch` (front wheel on the ground, ahead of the rear
+    one) in (-pi/2, pi/2) and both frame mass centres above the ground (the wheel centres are
+    at their radii).  In the benchmark form the pitch is lam and the mass centres are above
+    the ground if zB < 0 and zH < 0.  Checked only if every name of
+    :data:`UPRIGHT_GEOMETRY` (and the wheel radii) is in ``number``.
+    """
+    needed = UPRIGHT_GEOMETRY[parameterisation] + WHEEL_GEOMETRY[parameterisation]
+    if not all(name in number for name in needed):
+        return []
+    if parameterisation == 'benchmark':
+        return [f'{key_prefix}{name} = {number[name]!r}: the {body} mass centre must be above '
+                f'the ground in the upright configuration ({name} < 0; z points down)'
+                for name, body in (('zB', 'rear body'), ('zH', 'front handlebar and fork'))
+                if not number[name] < 0.0]
+    pitch = upright_pitch(number)
+
+    def shown(names):
+        return ', '.join(f'{key_prefix}{name} = {number[name]!r}' for name in names)
+
+    if not abs(pitch) < math.pi / 2.0:
+        return [f'{shown(("d1", "d2", "d3", "rr", "rf"))}: the bicycle has no valid upright '
+                f'configuration: the pitch that puts the front wheel on the ground ahead of '
+                f'the rear wheel is {pitch:.6g} rad, outside (-pi/2, pi/2)']
+    problems = []
+    for body, names in (('rear_frame_mass_centre', ('l1', 'l2', 'rr')),
+                        ('front_frame_mass_centre', ('l3', 'l4', 'rf'))):
+        height = upright_heights(number, pitch)[body]
+        if not height > 0.0:
+            problems.append(
+                f'{shown(names)}: the {body.replace("_", " ")} is {-height:.6g} m below the '
+                f'ground in the upright configuration (pitch {pitch:.6g} rad); it must be above '
+                'the ground')
+    return problems
+
+
+#: Points that must be above the ground in every configuration of a bicycle standing on it.
+ABOVE_GROUND = ('rear_wheel_centre', 'rear_frame_mass_centre', 'front_wheel_centre',
+                'front_frame_mass_centre')
+
+
+def configuration_problem(points: Mapping[str, Any], pitch: float, yaw: float) -> str | None:
+    """Return why a configuration is not a bicycle standing on the ground, or None.
+
+    ``points``: name -> (x, y, z) in the ground frame N (z down), with at least
+    :data:`ABOVE_GROUND`, 'rear_contact' and 'front_contact'.  Valid: the points of
+    :data:`ABOVE_GROUND` above the ground, the front contact point ahead of the rear one along
+    the heading ``yaw``, and ``pitch`` in (-pi/2, pi/2).
+    """
+    below = [name.replace('_', ' ') for name in ABOVE_GROUND if not points[name][2] < 0.0]
+    if below:
+        return f'the {", ".join(below)} would be below the ground'
+    front, rear = points['front_contact'], points['rear_contact']
+    if not (front[0] - rear[0]) * math.cos(yaw) + (front[1] - rear[1]) * math.sin(yaw) > 0.0:
+        return 'the front contact point would not be ahead of the rear one'
+    if not abs(pitch) < math.pi / 2.0:
+        return f'the pitch would be {pitch:.6g} rad, outside (-pi/2, pi/2)'
     return None

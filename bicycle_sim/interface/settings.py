@@ -64,6 +64,11 @@ SETTINGS = (
     SettingSpec('max_steer_torque', 20.0, 'steer_torque commands are clamped to '
                 '+/- this [N m].', (0.0, 1e5)),
     SettingSpec('fall_angle', _PI / 4.0, '|roll| beyond this [rad] is a fall.', (0.01, 1.55)),
+    SettingSpec('steer_limit', 1.4, '|steer| beyond this [rad] is a fall: the rolling '
+                'constraints are singular at |steer| = pi/2 (README: the steer singularity; '
+                'up to 1.4 rad a torque-free run conserves energy to 1e-7). Beyond 1.4 the '
+                'accuracy check of the integrator may stop the run first (an integration error).',
+                (0.01, _PI)),
     SettingSpec('on_fall', 'stop', 'What a fall does: "stop" (the bicycle stops until '
                 'reset) or "reset" (back to the initial conditions at once).'),
     SettingSpec('publish_clock', False, 'Publish the simulation time on /clock '
@@ -115,6 +120,22 @@ def check_on_fall(value):
         raise ValueError(f'on_fall must be one of {", ".join(ON_FALL_CHOICES)}, got {value!r}')
 
 
+#: Initial conditions that must lie within a fall limit: (initial condition, limit).
+FALL_LIMITS = (('initial_roll', 'fall_angle'), ('initial_steer', 'steer_limit'))
+
+
+def check_initial_conditions(settings, pairs=FALL_LIMITS):
+    """Raise ValueError unless |initial_roll| < fall_angle and |initial_steer| < steer_limit.
+
+    (An initial condition beyond its limit is a fall at once, again after every reset.)
+    """
+    for initial, limit in pairs:
+        value, bound = float(settings[initial]), float(settings[limit])
+        if not abs(value) < bound:
+            raise ValueError(f'{initial} = {value:g} rad is beyond {limit} = {bound:g} rad '
+                             f'(|{initial}| must be below {limit}, or the bicycle falls at once)')
+
+
 def check(settings):
     """Check a complete settings dict for what the declared ranges cannot express.
 
@@ -125,4 +146,20 @@ def check(settings):
     for name in ('frame_id', 'base_frame_id'):
         if not str(settings[name]).strip():
             raise ValueError(f'{name} must not be empty')
+    check_initial_conditions(settings)
     return ratio
+
+
+def check_change(settings, changes, name=None):
+    """Check a live change (name -> value) of the complete ``settings``: ValueError if the
+    changed settings are inconsistent (publication ratio, on_fall, the fall limits).
+
+    name: check only what concerns that changed setting (one message per problem).
+    """
+    new = dict(settings, **changes)
+    names = changes if name is None else (name,)
+    if 'publish_rate_hz' in names:
+        publish_ratio(int(new['rate_hz']), new['publish_rate_hz'])
+    if 'on_fall' in names:
+        check_on_fall(new['on_fall'])
+    check_initial_conditions(new, [p for p in FALL_LIMITS if p[0] in names or p[1] in names])

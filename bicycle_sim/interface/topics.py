@@ -48,6 +48,9 @@ STATE_TOPICS = ('joint_states', 'state', 'pose', 'odom', 'markers')
 #: :data:`bicycle_sim.loop.commands.NAMES`.
 COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
 COMMAND_TYPE = 'std_msgs/msg/Float64'
+#: The run's events (std_msgs/msg/String, one JSON object each): recorded, so that analysis and
+#: replay know where the run was reset, paused or reconfigured.
+EVENTS_TOPIC = 'events'
 
 TOPICS = (
     TopicSpec('joint_states', 'sensor_msgs/msg/JointState', 'published',
@@ -62,6 +65,9 @@ TOPICS = (
               'wheels, spokes, frame members and mass centres in odom'),
     TopicSpec('fallen', 'std_msgs/msg/Bool', 'published',
               'true after a fall, false after a reset', qos=LATCHED_QOS),
+    TopicSpec(EVENTS_TOPIC, 'std_msgs/msg/String', 'published',
+              'resets, pauses and live setting changes: one JSON object each (see '
+              'bicycle_sim.loop.simulation)'),
     TopicSpec('/clock', 'rosgraph_msgs/msg/Clock', 'published',
               'the simulation time at publish_rate_hz', headless=False, when='publish_clock'),
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'published',

@@ -12,7 +12,9 @@ same clocks.  It owns:
   of recorded or scripted commands (``events``), at the step boundary they fall on;
 * the step clock (:class:`~bicycle_sim.loop.clock.StepClock`): integer nanoseconds that never
   go backwards, also across resets;
-* pause, fall detection (``|roll| > fall_angle``) with ``on_fall`` (``stop`` or ``reset``),
+* pause, fall detection (``|roll| > fall_angle``, or ``|steer| > steer_limit``: the rolling
+  constraints are singular at ``|steer| = pi/2``; :attr:`fall_reason` says which) with
+  ``on_fall`` (``stop`` or ``reset``),
   and divergence (an :class:`~bicycle_sim.IntegrationError` stops the bicycle until reset);
 * the publication phase: every ``rate_hz / publish_rate_hz`` ticks :attr:`on_publish` runs.
 
@@ -23,25 +25,38 @@ Hooks (attributes, callables; the defaults do nothing), called from the stepping
 ``on_command(name, value, clock_ns)``
     Each command taken, as received (NaN included), at the clock at which it took effect.
 ``on_fall(roll)``
-    A fall, under the lock, before an ``on_fall: reset`` resets.
+    A fall, under the lock, before an ``on_fall: reset`` resets; :attr:`fall_reason` is
+    ``'roll'`` or ``'steer'``.
 ``on_diverge(error)``
     The integration failed, under the lock; the bicycle stays stopped until reset.
 ``on_reset()``
     After every reset (service or after a fall), under the lock.
 ``on_reset_failed(error)``
     ``on_fall: reset`` could not reset (a ValueError); the bicycle stays fallen.
+``on_event(kind, info)``
+    What a recording needs to replay the run, under the lock: ``'reset'`` (after every reset
+    but the one in the constructor; info ``cause``: ``'request'`` or ``'fall'``, ``state``:
+    ``{'q': [...], 'u': [...]}`` the state reset to), ``'pause'`` and ``'resume'`` (when the
+    paused state changes) and ``'settings'`` (after :meth:`configure`; info ``settings``: the
+    changes).  Every info has ``clock_ns``, the clock at which it happened.
 
 Steps are taken in chunks that end at publication ticks, where a command arrives or times
-out; the fall check runs after each chunk.
+out; the fall check runs after each chunk (one step at a time near the steer limit, so that a
+steer fall ends the run at the first step beyond it).
 """
 
 import threading
 
-from bicycle_sim.dynamics.names import ROLL
+from bicycle_sim.dynamics.names import ROLL, STEER, STEER_RATE
 from bicycle_sim.errors import IntegrationError
 from bicycle_sim.interface import conventions, settings as st
 from bicycle_sim.loop.clock import ns_from_s, StepClock
 from bicycle_sim.loop.commands import NAMES, TorqueCommands
+
+
+#: Within this much [rad] of steer_limit the loop steps one step at a time (the steer can move
+#: ~0.02 rad a millisecond as it nears 90 degrees).
+STEER_ZONE = 0.1
 
 
 def _nothing(*args):
@@ -65,6 +80,7 @@ class SimulationLoop:
             raise ValueError(f'the simulator step {sim.dt!r} s is not 1 / rate_hz '
                              f'({self.rate_hz} Hz)')
         self.settings = {}
+        self.on_event = _nothing
         self.commands = TorqueCommands(dict.fromkeys(NAMES, 0.0), 0)
         self.configure(settings)
         self.lock = threading.RLock()
@@ -74,12 +90,13 @@ class SimulationLoop:
         self.fallen = False
         self.diverged = False
         self.falls = 0
+        self.fall_reason = None   # of the last fall: 'roll' or 'steer'
         self.error = None
         self.phase = 0
         self._events = sorted(events, key=lambda e: e[0])
         self._next_event = 0
         self.on_publish = self.on_command = self.on_fall = _nothing
-        self.on_diverge = self.on_reset = self.on_reset_failed = _nothing
+        self.on_diverge = self.on_reset = self.on_reset_failed = self.on_event = _nothing
         if reset:
             self.reset()
 
@@ -97,8 +114,12 @@ class SimulationLoop:
         self.settings = settings
         self.publish_ratio = ratio
         self.fall_angle = float(settings['fall_angle'])
+        self.steer_limit = float(settings['steer_limit'])
         self.commands.limits = {n: float(settings['max_' + n]) for n in NAMES}
         self.commands.timeout_ns = ns_from_s(settings['command_timeout'])
+        if changes:
+            self.on_event('settings', {'clock_ns': getattr(self, 'clock_ns', 0),
+                                       'settings': dict(changes)})
 
     def initial_conditions(self):
         """Keyword arguments of ``Simulator.reset`` from the settings' initial conditions."""
@@ -116,8 +137,11 @@ class SimulationLoop:
         return ('diverged' if self.diverged else 'fallen' if self.fallen
                 else 'paused' if self.paused else 'running')
 
-    def reset(self):
-        """Back to the initial conditions; the clock continues.  ValueError changes nothing."""
+    def reset(self, cause='request'):
+        """Back to the initial conditions; the clock continues.  ValueError changes nothing.
+
+        ``cause`` ('request' or 'fall') goes to :attr:`on_event`.
+        """
         with self.lock:
             self.sim.reset(**self.initial_conditions())
             self.clock = StepClock(self.rate_hz, self.clock_ns)
@@ -126,11 +150,17 @@ class SimulationLoop:
             self.diverged = False
             self.error = None
             self.on_reset()
+            self.on_event('reset', {'clock_ns': self.clock_ns, 'cause': cause,
+                                    'state': {'q': self.sim.q.tolist(),
+                                              'u': self.sim.u.tolist()}})
 
     def pause(self, paused):
         """Pause (True) or resume (False) the stepping."""
         with self.lock:
+            changed = self.paused != bool(paused)
             self.paused = bool(paused)
+            if changed:
+                self.on_event('pause' if paused else 'resume', {'clock_ns': self.clock_ns})
 
     def receive(self, name, value):
         """Take a command now; return None or (kind, warning) as TorqueCommands.receive."""
@@ -164,7 +194,7 @@ class SimulationLoop:
         with self.lock:
             while taken < n and self.running:
                 self._take_due_events()
-                m = self._steps_until_change(n - taken)
+                m = self._steps_near_steer_limit(self._steps_until_change(n - taken))
                 t4, t6, t7 = conventions.torques_from_commands(
                     *self.commands.active(self.clock_ns)[0])
                 before = self.sim.steps
@@ -178,10 +208,21 @@ class SimulationLoop:
                     break
                 taken += m
                 self.clock_ns = self.clock.at(self.sim.steps)
-                roll = float(self.sim.q[ROLL])
+                q = self.sim.q
+                roll = float(q[ROLL])
                 if abs(roll) > self.fall_angle:
-                    self._fell(roll)
+                    self._fell(roll, 'roll')
+                elif abs(q[STEER]) > self.steer_limit:
+                    self._fell(roll, 'steer')
         return taken
+
+    def _steps_near_steer_limit(self, n):
+        """Steps (1..n) that cannot carry |steer| past steer_limit unnoticed: one at a time
+        within STEER_ZONE rad of it or of reaching it at three times the steer rate."""
+        steer, rate = abs(float(self.sim.q[STEER])), abs(float(self.sim.u[STEER_RATE]))
+        if steer + STEER_ZONE + 3.0 * rate * n * self.sim.dt >= self.steer_limit:
+            return 1
+        return n
 
     def advance_to(self, steps):
         """Step until ``sim.steps == steps`` (or the bicycle stops); return sim.steps."""
@@ -211,12 +252,20 @@ class SimulationLoop:
         """How many scheduled commands have been taken."""
         return self._next_event
 
-    def _fell(self, roll):
+    def fall_text(self, roll):
+        """The last fall in words: what passed which limit."""
+        if self.fall_reason == 'steer':
+            return (f'|steer| = {abs(float(self.sim.q[STEER])):.4f} rad, beyond steer_limit '
+                    f'{self.steer_limit:.4f} rad (the rolling constraints are singular at pi/2)')
+        return f'roll = {roll:.4f} rad, beyond fall_angle {self.fall_angle:.4f} rad'
+
+    def _fell(self, roll, reason):
         self.falls += 1
         self.fallen = True
+        self.fall_reason = reason
         self.on_fall(roll)
         if self.settings['on_fall'] == 'reset':
             try:
-                self.reset()
+                self.reset(cause='fall')
             except ValueError as exc:
                 self.on_reset_failed(exc)

@@ -6,6 +6,7 @@ import pathlib
 import numpy as np
 
 from bicycle_sim.dynamics.names import COORDINATES, SPEEDS
+from bicycle_sim.interface.topics import EVENTS_TOPIC
 from bicycle_sim.loop.clock import s_from_ns
 from bicycle_sim.recording import runs
 
@@ -16,8 +17,12 @@ def summarize(run):
     Keys: duration_s, distance_m, min_speed_m_s, max_speed_m_s, max_abs_roll_rad,
     max_abs_steer_rad, fell, fall_time_s, max_holonomic_residual_m,
     max_nonholonomic_residual_m_s, torque_free, energy_relative_change (only when no torque
-    acted), samples, complete, note.  Residuals and energy are evaluated at the recorded
-    states with the recorded bicycle parameters (None where the file has no parameters).
+    acted), samples, complete, note, damaged_messages (skipped as damaged: the numbers are
+    from the intact messages only), resets, pauses, settings_changes, events_recorded.
+    Residuals and energy are evaluated at the recorded states with the recorded bicycle
+    parameters (None where the file has no parameters).  The recorded resets split the run
+    into episodes: distance sums the segments within each, and the energy change is that of
+    the episode with the largest one (from its first to its last state), never across a reset.
     """
     n = len(run.time)
     if n == 0:
@@ -40,6 +45,11 @@ def summarize(run):
         'samples': n,
         'complete': run.complete,
         'note': run.note,
+        'damaged_messages': getattr(run, 'damaged', 0),   # skipped: not in these numbers
+        'resets': sum(1 for e in run.events if e.kind == 'reset'),
+        'pauses': sum(1 for e in run.events if e.kind == 'pause'),
+        'settings_changes': sum(1 for e in run.events if e.kind == 'settings'),
+        'events_recorded': any(t.endswith('/' + EVENTS_TOPIC) for t in run.topics),
     }
     if run.bicycle:
         from bicycle_sim.dynamics.simulator import Simulator
@@ -48,10 +58,18 @@ def summarize(run):
         summary['max_holonomic_residual_m'] = float(res[:, 0].max())
         summary['max_nonholonomic_residual_m_s'] = float(res[:, 1].max())
         if summary['torque_free']:
-            e0 = sim.energy(run.q[0], run.u[0])
-            e1 = sim.energy(run.q[-1], run.u[-1])
-            summary['energy_relative_change'] = (e1 - e0) / abs(e0)
+            summary['energy_relative_change'] = _energy_change(sim, run)
     return summary
+
+
+def _energy_change(sim, run):
+    """The relative energy change of the episode in which it is largest (see summarize)."""
+    changes = []
+    for start, stop, state in runs.episodes(run):
+        e0 = sim.energy(*(state or (run.q[start], run.u[start])))
+        e1 = sim.energy(run.q[stop - 1], run.u[stop - 1])
+        changes.append((e1 - e0) / abs(e0) if e0 != 0.0 else math.nan)
+    return max(changes, key=lambda c: -1.0 if math.isnan(c) else abs(c))
 
 
 def format_summary(s):
@@ -69,26 +87,56 @@ def format_summary(s):
         f"max constraint residuals: holonomic {num(s['max_holonomic_residual_m'], '.1e')} m, "
         f"nonholonomic {num(s['max_nonholonomic_residual_m_s'], '.1e')} m/s",
         (f"no torque acted: energy change {num(s['energy_relative_change'], '.2e')} "
-         '(relative)') if s['torque_free'] else 'torques acted (energy not conserved)',
+         '(relative)') if s['torque_free'] else 'torques acted (energy not checked)',
     ]
-    if not s['complete']:
-        lines.append(f"warning: {s['note']}")
+    if s.get('resets') or s.get('pauses') or s.get('settings_changes'):
+        lines.append(f"{s['resets']} resets (distance and energy per episode), "
+                     f"{s['pauses']} pauses, {s['settings_changes']} live setting changes")
+    elif not s.get('events_recorded', True):
+        lines.append('no events recorded (an older recording): resets, pauses and setting '
+                     'changes are not known')
+    if not s['complete'] or s.get('damaged_messages') or s['note'] != 'complete':
+        lines.append(f"warning: {s['note']}")   # e.g. 'N messages damaged, skipped (...)'
     return '\n'.join(lines)
 
 
 def write_csv(run, path):
-    """Write the state series (and applied torques) to a CSV file."""
-    run.dataframe().to_csv(path)
+    """Write the state series (and applied torques) to a CSV file.
+
+    RecordingError naming the file when it cannot be written.
+    """
+    try:
+        run.dataframe().to_csv(path)
+    except OSError as exc:
+        raise runs.RecordingError(f'cannot write {path}: {exc.strerror or exc}') from None
+
+
+#: The files :func:`plot` writes, in order.
+PLOT_FILES = ('states.png', 'torques.png', 'track.png')
+
+
+def _save(plt, fig, path):
+    """Write a figure to a PNG file and close it; RecordingError when it cannot be written."""
+    try:
+        fig.savefig(path, dpi=80)
+    except OSError as exc:
+        raise runs.RecordingError(f'cannot write {path}: {exc.strerror or exc}') from None
+    finally:
+        plt.close(fig)
 
 
 def plot(run, directory):
-    """Write states.png, torques.png and track.png into directory; return their paths."""
+    """Write :data:`PLOT_FILES` into directory (created if missing); return their paths."""
     import matplotlib
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
 
     directory = pathlib.Path(directory)
-    directory.mkdir(parents=True, exist_ok=True)
+    try:
+        directory.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise runs.RecordingError(f'cannot create the directory {directory}: '
+                                  f'{exc.strerror or exc}') from None
     t = s_from_ns(run.time_ns - run.time_ns[0])
     paths = []
 
@@ -102,9 +150,8 @@ def plot(run, directory):
     axes[-1].set_xlabel('time [s]')
     fig.suptitle(f'states (model signs): {run.path.name}')
     fig.tight_layout()
-    paths.append(directory / 'states.png')
-    fig.savefig(paths[-1], dpi=80)
-    plt.close(fig)
+    paths.append(directory / PLOT_FILES[0])
+    _save(plt, fig, paths[-1])
 
     fig, ax = plt.subplots(figsize=(8, 4))
     if len(run.efforts) == len(t):
@@ -120,9 +167,8 @@ def plot(run, directory):
     ax.legend(fontsize=8)
     ax.set_title('torques')
     fig.tight_layout()
-    paths.append(directory / 'torques.png')
-    fig.savefig(paths[-1], dpi=80)
-    plt.close(fig)
+    paths.append(directory / PLOT_FILES[1])
+    _save(plt, fig, paths[-1])
 
     fig, ax = plt.subplots(figsize=(6, 6))
     # seen from above in the ROS odom frame (x forward, y left)
@@ -136,7 +182,6 @@ def plot(run, directory):
     ax.legend()
     ax.set_title('rear contact track')
     fig.tight_layout()
-    paths.append(directory / 'track.png')
-    fig.savefig(paths[-1], dpi=80)
-    plt.close(fig)
+    paths.append(directory / PLOT_FILES[2])
+    _save(plt, fig, paths[-1])
     return paths

@@ -16,6 +16,11 @@ carries these MCAP metadata records, enough to reproduce the run from the file a
     ``q`` and ``u`` (JSON lists, Moore's q1..q8, u1..u8 after the reset) and ``clock_ns``
     (the simulation clock at the reset).
 
+Besides its messages a run records its events on the ``events`` topic (std_msgs/msg/String,
+one JSON object each, see :class:`bicycle_sim.loop.simulation.SimulationLoop`'s ``on_event``):
+resets, pauses and live setting changes, in :attr:`Run.events` (``()`` for files recorded
+before; analysis splits the run into episodes at the resets, replay goes through them).
+
 :func:`load_run` gives the recorded series as NumPy arrays (in the model's conventions, the
 mapping of :mod:`bicycle_sim.interface.conventions` undone) and as a pandas DataFrame.  Times
 are kept as the integer nanoseconds of the file (``time_ns``: state stamps, command and fall
@@ -31,7 +36,7 @@ import numpy as np
 
 from bicycle_sim.errors import RecordingError, RunError
 from bicycle_sim.interface import conventions as rc, topics
-from bicycle_sim.interface.topics import COMMAND_TOPICS
+from bicycle_sim.interface.topics import COMMAND_TOPICS, EVENTS_TOPIC
 from bicycle_sim.loop.clock import ns_from_stamp, s_from_ns
 from bicycle_sim.recording.reader import read_mcap
 
@@ -72,6 +77,21 @@ class Series(NamedTuple):
     time_ns: np.ndarray       # np.int64 [ns]
 
 
+class Event(NamedTuple):
+    """A recorded event of the run (the ``events`` topic): reset, pause, resume, settings.
+
+    ``samples`` and ``commands`` say where it happened among the recorded states and commands
+    (how many state samples, and commands of each topic, the file holds before it): several of
+    them may share one clock (a paused bicycle is reset at its frozen clock).
+    """
+
+    clock_ns: int             # the simulation clock at which it happened [ns]
+    kind: str                 # 'reset', 'pause', 'resume' or 'settings'
+    info: dict                # the recorded JSON object (reset: cause, state; settings: ...)
+    samples: int = 0
+    commands: Optional[Dict[str, int]] = None
+
+
 class Run(NamedTuple):
     """A run loaded from an MCAP file; every array is in SI units and the model's signs."""
 
@@ -95,6 +115,11 @@ class Run(NamedTuple):
     fallen_ns: List[int]      # the same [ns]
     topics: Dict[str, str]
     message_counts: Dict[str, int]
+    #: (n, 3) torques (T4, T6, T7) applied during the step before each state sample, Moore
+    #: signs (from the state topic's efforts; None when it has none)
+    applied: Optional[np.ndarray] = None
+    events: tuple = ()        # Event, in file order; () for files recorded without them
+    damaged: int = 0          # messages of the file skipped as damaged (failed CRC, ...)
 
     def dataframe(self):
         """The state series as a pandas DataFrame indexed by time [s] (model names)."""
@@ -135,13 +160,58 @@ def _read_run_file(path):
         if contents.topics.get(topic) != msgtype:
             raise RunError(f'{contents.path}: topic {topic} has type '
                            f'{contents.topics.get(topic)!r}, expected {msgtype}')
+    _check_decoded(contents, ns)
     return contents, ns
+
+
+def _check_decoded(contents, ns):
+    """RunError unless the topics a run is read from are CDR messages that were decoded."""
+    used = {f'{ns}/{rel}' for rel in ('state', 'joint_states', 'fallen', EVENTS_TOPIC)
+            + tuple(COMMAND_TOPICS)}
+    for topic in sorted(used & set(contents.topics)):
+        encoding = contents.encodings.get(topic, 'cdr')
+        if encoding != 'cdr':
+            raise RunError(f'{contents.path}: topic {topic} has message encoding '
+                           f'{encoding!r}; a run needs cdr (ROS 2 serialized messages)')
+    for m in contents.messages:
+        if m.topic in used and isinstance(m.message, (bytes, bytearray)):
+            raise RunError(f'{contents.path}: topic {m.topic}: its {m.msgtype} messages cannot '
+                           'be decoded (the schema is not a ros2msg definition)')
+
+
+def _state_order(msg, topic, n):
+    """Indices of STATE_NAMES in a state message; RunError naming what it lacks."""
+    names = list(msg.name)
+    missing = [name for name in rc.STATE_NAMES if name not in names]
+    if missing:
+        raise RunError(f'topic {topic}: message {n} has no joint {", ".join(missing)} '
+                       f'(it has {", ".join(names) or "no names"})')
+    for field in ('position', 'velocity'):
+        if len(getattr(msg, field)) != len(names):
+            raise RunError(f'topic {topic}: message {n} has {len(getattr(msg, field))} '
+                           f'{field} values for {len(names)} joints')
+    return [names.index(name) for name in rc.STATE_NAMES]
+
+
+def _joint_efforts(msg, topic, n):
+    """(T6, T7) of a joint_states message, Moore signs; RunError naming what it lacks."""
+    names, effort = list(msg.name), list(msg.effort)
+    wanted = rc.JOINT_NAMES[:2]   # rear_wheel_joint, steer_joint
+    missing = [name for name in wanted if name not in names]
+    if missing:
+        raise RunError(f'topic {topic}: message {n} has no joint {", ".join(missing)} '
+                       f'(it has {", ".join(names) or "no names"})')
+    if len(effort) != len(names):
+        raise RunError(f'topic {topic}: message {n} has {len(effort)} effort values for '
+                       f'{len(names)} joints ({", ".join(wanted)} needed)')
+    return tuple(-effort[names.index(name)] for name in wanted)   # ROS: (-T6, -T7, 0)
 
 
 def _collect(messages, ns):
     """The series of a run's messages (see :class:`Run`) and the message counts by topic."""
     signs = np.array([rc.STATE_SIGNS[n] for n in rc.STATE_NAMES])
-    times_ns, qs, us, efforts, fallen_ns = [], [], [], [], []
+    times_ns, qs, us, efforts, fallen_ns, applied, events = [], [], [], [], [], [], []
+    torque_index = [rc.STATE_NAMES.index(n) for n in ('roll', 'rear_wheel', 'steer')]
     commands = {name: ([], []) for name in COMMAND_TOPICS}
     counts: Dict[str, int] = {}
     for m in messages:
@@ -149,25 +219,42 @@ def _collect(messages, ns):
         rel = m.topic[len(ns) + 1:] if m.topic.startswith(ns + '/') else m.topic
         msg = m.message
         if rel == 'state':
-            order = [list(msg.name).index(n) for n in rc.STATE_NAMES]
+            order = _state_order(msg, m.topic, counts[m.topic])
             times_ns.append(ns_from_stamp(msg.header.stamp))
             qs.append(np.asarray(msg.position)[order] * signs)
             us.append(np.asarray(msg.velocity)[order] * signs)
+            if len(msg.effort) == len(msg.name):
+                applied.append((np.asarray(msg.effort)[order] * signs)[torque_index])
         elif rel == 'joint_states':
-            e = list(msg.effort)
-            efforts.append((-e[0], -e[1]))   # ROS efforts are (-T6, -T7, 0)
+            efforts.append(_joint_efforts(msg, m.topic, counts[m.topic]))
         elif rel in commands:
             commands[rel][0].append(m.log_time)
             commands[rel][1].append(msg.data)
         elif rel == 'fallen' and msg.data:
             fallen_ns.append(int(m.log_time))
+        elif rel == EVENTS_TOPIC:
+            events.extend(_event(msg.data, m.log_time, len(times_ns), commands))
     time_ns = np.array(times_ns, dtype=np.int64)
     return dict(
         time=s_from_ns(time_ns), time_ns=time_ns,
         q=np.array(qs).reshape(-1, 8), u=np.array(us).reshape(-1, 8),
         efforts=np.array(efforts).reshape(-1, 2),
         commands={k: _series(t, v) for k, (t, v) in commands.items()},
-        fallen=[s_from_ns(t) for t in fallen_ns], fallen_ns=fallen_ns, message_counts=counts)
+        fallen=[s_from_ns(t) for t in fallen_ns], fallen_ns=fallen_ns, message_counts=counts,
+        applied=np.array(applied).reshape(-1, 3) if len(applied) == len(qs) else None,
+        events=tuple(events))
+
+
+def _event(text, log_time, samples, commands):
+    """[Event] of one events message ([] if it is not a JSON object naming an event)."""
+    try:
+        info = json.loads(text)
+    except ValueError:
+        return []
+    if not isinstance(info, dict) or not isinstance(info.get('event'), str):
+        return []
+    return [Event(int(log_time), info['event'], info, samples,
+                  {name: len(times) for name, (times, _) in commands.items()})]
 
 
 def load_run(path) -> Run:
@@ -184,7 +271,15 @@ def load_run(path) -> Run:
         initial_q=np.array(json.loads(init['q'])) if 'q' in init else None,
         initial_u=np.array(json.loads(init['u'])) if 'u' in init else None,
         initial_clock_ns=int(init.get('clock_ns', 0)),
-        topics=contents.topics, **_collect(contents.messages, ns))
+        topics=contents.topics, damaged=contents.damaged, **_collect_run(contents, ns))
+
+
+def _collect_run(contents, ns):
+    """:func:`_collect` with the file's name in its RunError."""
+    try:
+        return _collect(contents.messages, ns)
+    except RunError as exc:
+        raise RunError(f'{contents.path}: {exc}') from None
 
 
 def speed(run):
@@ -192,11 +287,33 @@ def speed(run):
     return np.hypot(run.u[:, 0], run.u[:, 1])
 
 
+def episodes(run):
+    """The run's episodes, split at the recorded resets: ``(start, stop, state)`` with the
+    sample range [start, stop) and the (q, u) arrays the reset recorded (None for the first
+    episode, or when the file has none): the episode begins there, maybe before its first
+    sample."""
+    n = len(run.q)
+    states = {0: None}
+    for e in run.events:
+        if e.kind == 'reset' and 0 < e.samples < n:
+            state = e.info.get('state') or {}
+            states[e.samples] = ((np.array(state['q'], dtype=float),
+                                  np.array(state['u'], dtype=float))
+                                 if 'q' in state and 'u' in state else None)
+    bounds = sorted(states) + [n]
+    return [(a, b, states[a]) for a, b in zip(bounds[:-1], bounds[1:])]
+
+
 def distance(run):
-    """Distance [m] travelled by the rear contact point (sum of straight segments)."""
-    if len(run.q) < 2:
-        return 0.0
-    return float(np.sum(np.hypot(np.diff(run.q[:, 0]), np.diff(run.q[:, 1]))))
+    """Distance [m] travelled by the rear contact point (sum of straight segments within each
+    episode, from the state it was reset to: the jump back at a reset is not travelled)."""
+    total = 0.0
+    for start, stop, state in episodes(run):
+        xy = run.q[start:stop, :2]
+        if state is not None:
+            xy = np.vstack([state[0][:2], xy])
+        total += float(np.sum(np.hypot(*np.diff(xy, axis=0).T)))
+    return total
 
 
 def fall_time(run):
@@ -210,8 +327,30 @@ def fall_time(run):
     return min(candidates) if candidates else None
 
 
+def setting_at(run, name, clock_ns):
+    """The value of a setting at a clock [ns]: the run's, then its recorded live changes."""
+    value = run.settings.get(name)
+    for event in run.events:
+        if event.clock_ns > clock_ns:
+            break
+        if event.kind == 'settings' and name in (event.info.get('settings') or {}):
+            value = event.info['settings'][name]
+    return value
+
+
 def torque_free(run):
-    """True if no non-zero torque was commanded or applied during the run."""
-    applied = len(run.efforts) == 0 or not np.any(run.efforts)
-    commanded = all(not np.any(s.values) for s in run.commands.values())
-    return applied and commanded
+    """True if no torque acted during the run.
+
+    No applied torque (the recorded efforts) was non-zero, and no command was taken as a
+    non-zero torque: non-finite commands are dropped by the simulator and a limit of 0 clamps
+    to 0, so neither acts (a command between two samples still counts).
+    """
+    applied = run.applied if run.applied is not None else run.efforts
+    if len(applied) and np.any(applied):
+        return False
+    for name, series in run.commands.items():
+        for t_ns, value in zip(series.time_ns, series.values):
+            if np.isfinite(value) and value != 0.0 \
+                    and setting_at(run, f'max_{name}', int(t_ns)) != 0.0:
+                return False
+    return True

@@ -9,13 +9,19 @@ Writing (:class:`McapRecorder`) follows rosbag2's MCAP storage plugin (Jazzy):
   YAML, version 9 form) and ``topic_type_hash`` (RIHS01);
 * messages are CDR bytes as ``rclpy.serialization.serialize_message`` gives them, with log
   time = receive/record time and publish time = the message's stamp, in integer nanoseconds;
-* zstd-compressed chunks, finished and flushed to the file at least every ``flush_period``
-  seconds (so after a SIGKILL everything older than about that is on disk), a summary with
+* zstd-compressed chunks with CRCs (and the data section's CRC), finished and flushed to the
+  file at least every ``flush_period`` seconds of wall clock and, with ``flush_every_ns``,
+  every that much log time (so after a SIGKILL everything older than about that is on disk,
+  however fast the caller records), a summary with
   statistics and indexes at :meth:`McapRecorder.close`, and the ``rosbag2`` metadata record
   (``serialized_metadata``: the bag's metadata.yaml text) that lets ``ros2 bag info`` and
   ``ros2 bag play`` take the bare file.
 
 Writes go through a queue to a writer thread, so recording costs the caller only a queue put.
+A write that fails (disk full, file size limit) makes the recorder *failed*: the first failure
+calls ``on_error`` once (from the writer thread), every later message is dropped, the file keeps
+the chunks flushed before the failure (readable; no summary is attempted), and :meth:`close`
+raises RecordingError ``writing PATH failed after N messages: REASON`` (N: the messages on disk).
 
 The message definitions come from :mod:`bicycle_sim.recording.definitions`; reading back is
 :func:`bicycle_sim.recording.reader.read_mcap`.
@@ -31,6 +37,8 @@ from bicycle_sim.errors import RecordingError
 from bicycle_sim.recording.definitions import message_definition, type_hash
 
 ROSBAG2_VERSION = 9
+#: Bytes of messages after which the chunk in progress is finished.
+CHUNK_SIZE = 4 * 1024 * 1024
 
 
 # --------------------------------------------------------------------------------------------
@@ -76,10 +84,17 @@ class McapRecorder:
         is not overwritten).
     metadata : {record name: {key: str value}} written as MCAP metadata records at once.
     flush_period : seconds; chunks are finished and flushed at least this often.
+    flush_every_ns : log time [ns] or None; the chunk is also finished and flushed when a
+        message's log time reaches the next multiple of this, and :meth:`write` waits (at most
+        once a period) until the writer thread has flushed everything older than one period,
+        so a kill loses at most about one period of log time however fast the caller runs
+        (headless runs; log times must not decrease).
+    compression : 'zstd', 'lz4' or 'none'.
+    on_error : called once with the exception when writing first fails (writer thread).
     """
 
     def __init__(self, path, metadata=None, flush_period=1.0, compression='zstd',
-                 clock=time.monotonic):
+                 clock=time.monotonic, flush_every_ns=None, on_error=None):
         from mcap.writer import CompressionType, Writer
         self.path = pathlib.Path(path)
         if self.path.suffix != '.mcap':
@@ -90,12 +105,16 @@ class McapRecorder:
             self._file = open(self.path, 'xb')
         except OSError as exc:
             raise RecordingError(f'cannot create {self.path}: {exc.strerror}') from None
-        comp = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4}.get(compression)
+        comp = {'zstd': CompressionType.ZSTD, 'lz4': CompressionType.LZ4,
+                'none': CompressionType.NONE}.get(compression)
         if comp is None:
-            raise RecordingError(f"compression must be 'zstd' or 'lz4', not {compression!r}")
+            self._file.close()
+            raise RecordingError(
+                f"compression must be 'zstd', 'lz4' or 'none', not {compression!r}")
         self._compression = compression
-        self._writer = Writer(self._file, compression=comp, chunk_size=4 * 1024 * 1024)
-        self._writer.start(profile='ros2', library='bicycle_sim')
+        # Chunks are finished here (CHUNK_SIZE, flushes), so the count on disk is known.
+        self._writer = Writer(self._file, compression=comp, chunk_size=2 ** 62,
+                              enable_data_crcs=True)
         self._topics: Dict[str, Topic] = {}
         self._schemas: Dict[str, int] = {}
         self._counts: Dict[str, int] = {}
@@ -106,8 +125,24 @@ class McapRecorder:
         self._lock = threading.Lock()
         self._closed = False
         self._error: Optional[BaseException] = None
-        for name, data in (metadata or {}).items():
-            self._writer.add_metadata(name, {str(k): str(v) for k, v in data.items()})
+        self.on_error = on_error
+        self._flush_every = None if flush_every_ns is None else int(flush_every_ns)
+        self._boundary = None          # next log time at which the chunk is finished
+        self._flushed_log = None       # log time before which everything written is on disk
+        self._flushed = threading.Condition()
+        self._on_disk = 0              # messages flushed to the file
+        self._unflushed = 0            # bytes of messages in the chunk in progress
+        try:
+            self._writer.start(profile='ros2', library='bicycle_sim')
+            for name, data in (metadata or {}).items():
+                self._writer.add_metadata(name, {str(k): str(v) for k, v in data.items()})
+            self._file.flush()
+        except OSError as exc:
+            try:
+                self._file.close()
+            except OSError:
+                pass
+            raise RecordingError(f'cannot write {self.path}: {exc.strerror}') from None
         self._thread = threading.Thread(target=self._run, name='mcap-recorder', daemon=True)
         self._thread.start()
 
@@ -130,13 +165,54 @@ class McapRecorder:
             return topic
 
     def write(self, topic, data, log_time_ns, publish_time_ns=None):
-        """Queue one serialised message (bytes) on a registered topic; times in ns."""
+        """Queue one serialised message (bytes) on a registered topic; times in ns.
+
+        Once the recorder has failed, messages are dropped (the caller goes on).
+        """
         if self._closed:
             raise RecordingError(f'recording {self.path} is closed')
         if topic not in self._topics:
             raise RecordingError(f'topic {topic!r} was not added to the recording')
-        self._queue.put((topic, bytes(data), int(log_time_ns),
-                         int(log_time_ns if publish_time_ns is None else publish_time_ns)))
+        if self._error is not None:
+            return
+        log_time = int(log_time_ns)
+        self._queue.put((topic, bytes(data), log_time,
+                         int(log_time if publish_time_ns is None else publish_time_ns)))
+        if self._flush_every is not None:
+            self._wait_flushed(log_time - self._flush_every)
+
+    def _wait_flushed(self, log_time):
+        """Wait until everything queued before log_time is on disk (or the recorder failed)."""
+        with self._flushed:
+            if self._flushed_log is None:   # the first message: nothing older to wait for
+                self._flushed_log = log_time + self._flush_every
+            while self._flushed_log < log_time and self._error is None:
+                self._flushed.wait(0.1)
+                if not self._thread.is_alive():
+                    return
+
+    @property
+    def failed(self):
+        """True once a write to the file has failed (see :attr:`error`)."""
+        return self._error is not None
+
+    @property
+    def error(self):
+        """The first exception writing the file raised, or None."""
+        return self._error
+
+    @property
+    def messages_on_disk(self):
+        """Messages flushed to the file so far (after a failure: all the file keeps)."""
+        return self._on_disk
+
+    def error_text(self):
+        """``writing PATH failed after N messages: REASON`` (None while all is well)."""
+        exc = self._error
+        if exc is None:
+            return None
+        reason = getattr(exc, 'strerror', None) or str(exc) or type(exc).__name__
+        return f'writing {self.path} failed after {self._on_disk} messages: {reason}'
 
     def _run(self):
         last_flush = self._clock()
@@ -146,27 +222,59 @@ class McapRecorder:
                 item = self._queue.get(timeout=timeout)
             except queue.Empty:
                 item = ()
+            if item is None:
+                return
+            if self._error is not None:
+                continue   # failed: drain the queue, write nothing more
             try:
-                if item is None:
-                    return
                 if item:
                     self._add(*item)
                 if self._clock() - last_flush >= self._flush_period:
-                    with self._lock:
-                        self._writer.flush()
+                    self._flush()
                     last_flush = self._clock()
-            except Exception as exc:   # reported by close(); keep draining the queue
-                self._error = exc
+            except Exception as exc:   # noqa: B902 - disk full, size limit, ...
+                self._fail(exc)
+
+    def _fail(self, exc):
+        with self._flushed:
+            if self._error is not None:
+                return
+            self._error = exc
+            self._flushed.notify_all()
+        if self.on_error is not None:
+            try:
+                self.on_error(exc)
+            except Exception:   # noqa: B902 - the callback's problem, not the recording's
+                pass
+
+    def _flush(self, log_time=None):
+        """Finish the chunk in progress and flush the file; log_time: all before it is out."""
+        with self._lock:
+            self._writer.flush()
+            self._on_disk = sum(self._counts.values())
+            self._unflushed = 0
+        if log_time is not None:
+            with self._flushed:
+                self._flushed_log = max(self._flushed_log or log_time, log_time)
+                self._flushed.notify_all()
 
     def _add(self, topic, data, log_time, publish_time):
+        if self._flush_every is not None:
+            if self._boundary is not None and log_time >= self._boundary:
+                self._flush(log_time)
+            if self._boundary is None or log_time >= self._boundary:
+                self._boundary = (log_time // self._flush_every + 1) * self._flush_every
         with self._lock:
             t = self._topics[topic]
             self._counts[topic] += 1
             self._writer.add_message(channel_id=t.channel_id, log_time=log_time,
                                      publish_time=publish_time, sequence=self._counts[topic],
                                      data=data)
+            self._unflushed += len(data)
             self._first = log_time if self._first is None else min(self._first, log_time)
             self._last = log_time if self._last is None else max(self._last, log_time)
+        if self._unflushed >= CHUNK_SIZE:
+            self._flush()
 
     @property
     def message_counts(self):
@@ -175,19 +283,32 @@ class McapRecorder:
             return dict(self._counts)
 
     def close(self):
-        """Write everything queued, the rosbag2 metadata, the summary; close the file."""
+        """Write everything queued, the rosbag2 metadata, the summary; close the file.
+
+        RecordingError (:meth:`error_text`) if writing failed, now or before; the file then
+        keeps what was flushed before the failure.
+        """
         if self._closed:
             return
         self._closed = True
         self._queue.put(None)
         self._thread.join()
-        with self._lock:
-            self._writer.add_metadata('rosbag2', {'serialized_metadata':
-                                                  self._bag_metadata(), 'ROS_DISTRO': 'jazzy'})
-            self._writer.finish()
-            self._file.close()
+        if self._error is None:
+            try:
+                self._flush()
+                with self._lock:
+                    self._writer.add_metadata('rosbag2', {
+                        'serialized_metadata': self._bag_metadata(), 'ROS_DISTRO': 'jazzy'})
+                    self._writer.finish()
+                    self._file.close()
+            except Exception as exc:   # noqa: B902 - disk full at the end
+                self._fail(exc)
         if self._error is not None:
-            raise RecordingError(f'writing {self.path} failed: {self._error}')
+            try:
+                self._file.close()
+            except OSError:
+                pass   # the buffered bytes cannot be written either
+            raise RecordingError(self.error_text())
 
     def _bag_metadata(self):
         start = self._first or 0

@@ -12,51 +12,79 @@ the node's topics not written (:data:`bicycle_sim.interface.topics.TOPICS`, ``he
 """
 
 import csv
+import json
 import math
 import sys
 
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Bool, Float64, String
 
 from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.interface import settings as st, topics
-from bicycle_sim.loop.clock import ns_from_s
+from bicycle_sim.loop.clock import ns_from_s, s_from_ns
 from bicycle_sim.loop.commands import NAMES
 from bicycle_sim.loop.simulation import SimulationLoop
 from bicycle_sim.ros.messages import BicycleMessages, Snapshot
 from bicycle_sim.ros.record import RunRecorder
 
+#: Simulated time [s] after which the recording's chunk is finished and flushed: a kill or a
+#: failed write (disk full) loses at most about this much of a run, however fast it runs.
+FLUSH_PERIOD = 1.0
 
-def read_torques(path):
-    """Commands from a CSV file: sorted list of (time_ns, topic name, value)."""
-    events = []
+
+#: Latest command time [s] of a torques file read without a run duration (int64 ns).
+MAX_TORQUE_TIME = 9.0e9
+
+
+def read_torques(path, duration=None):
+    """Commands from a CSV file: sorted list of (time_ns, topic name, value).
+
+    Times must be finite, >= 0 and at most ``duration`` [s] (the run's, or
+    :data:`MAX_TORQUE_TIME` if None).  ValueError naming ``file:line`` when a row is wrong or
+    the file is not readable CSV (e.g. a field over the csv module's size limit).
+    """
+    limit = MAX_TORQUE_TIME if duration is None else float(duration)
     try:
         with open(path, newline='') as f:
             reader = csv.DictReader(f)
-            header = reader.fieldnames or []
-            unknown = [c for c in header if c not in ('time',) + NAMES]
-            if 'time' not in header or unknown:
-                raise ValueError(f'{path}: the header must be time and some of '
-                                 f'{", ".join(NAMES)}; got {", ".join(header) or "nothing"}')
-            for line, row in enumerate(reader, start=2):
-                try:
-                    t = float(row['time'])
-                    if not (math.isfinite(t) and t >= 0):
-                        raise ValueError
-                except (TypeError, ValueError):
-                    raise ValueError(f'{path}:{line}: time must be a finite number >= 0, '
-                                     f'got {row["time"]!r}') from None
-                for name in NAMES:
-                    cell = (row.get(name) or '').strip()
-                    if cell:
-                        try:
-                            value = float(cell)
-                        except ValueError:
-                            raise ValueError(f'{path}:{line}: {name} must be a number, '
-                                             f'got {cell!r}') from None
-                        events.append((ns_from_s(t), name, value))
+            try:
+                events = _torque_events(path, reader, limit)
+            except csv.Error as exc:
+                raise ValueError(f'{path}:{reader.line_num}: not readable as CSV: '
+                                 f'{exc}') from None
     except OSError as exc:
         raise ValueError(f'cannot read torques file {path}: {exc.strerror}') from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f'cannot read torques file {path}: not UTF-8 text ({exc.reason} '
+                         f'at byte {exc.start})') from None
     events.sort(key=lambda e: e[0])
+    return events
+
+
+def _torque_events(path, reader, limit):
+    """The (time_ns, name, value) rows of a torques csv.DictReader; times in [0, limit] s."""
+    events = []
+    header = reader.fieldnames or []
+    unknown = [c for c in header if c not in ('time',) + NAMES]
+    if 'time' not in header or unknown:
+        raise ValueError(f'{path}: the header must be time and some of '
+                         f'{", ".join(NAMES)}; got {", ".join(header) or "nothing"}')
+    for line, row in enumerate(reader, start=2):
+        try:
+            t = float(row['time'])
+            if not (math.isfinite(t) and 0 <= t <= limit):
+                raise ValueError
+        except (TypeError, ValueError):
+            raise ValueError(f'{path}:{line}: time must be a finite number in [0, {limit:g}] '
+                             f's (the run), got {row["time"]!r}') from None
+        for name in NAMES:
+            cell = (row.get(name) or '').strip()
+            if cell:
+                try:
+                    value = float(cell)
+                except ValueError:
+                    raise ValueError(f'{path}:{line}: {name} must be a number, '
+                                     f'got {cell!r}') from None
+                events.append((ns_from_s(t), name, value))
     return events
 
 
@@ -65,7 +93,10 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
 
     overrides: settings (node parameter names) that differ from the defaults, e.g.
     {'initial_speed': 3.0}; torques: a CSV path (see the module docstring) or None.
-    The run ends at ``duration`` [s], at a fall or when the integration fails.
+    The run ends at ``duration`` [s], at a fall or when the integration fails.  The recording
+    is flushed every :data:`FLUSH_PERIOD` of simulated time; if writing it fails (disk full)
+    the run stops there and RecordingError says ``writing PATH failed after N messages: ...``
+    (the file keeps those N messages, readable).
     """
     settings = st.defaults()
     unknown = sorted(set(overrides or {}) - set(settings))
@@ -76,12 +107,13 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     settings.pop('record')
     settings['real_time_factor'] = 0.0   # as fast as possible
     st.check(settings)
-    events = read_torques(torques) if torques else []
+    events = read_torques(torques, duration) if torques else []
     sim = Simulator(st.resolve_bicycle(settings['bicycle']), dt=1.0 / settings['rate_hz'])
     messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'])
     loop = SimulationLoop(sim, settings, events=events)
     recorder = RunRecorder(output, sim, settings, 'simulate', 0,
-                           topics.recorded(settings, headless=True), lambda name: '/' + name)
+                           topics.recorded(settings, headless=True), lambda name: '/' + name,
+                           flush_every_ns=ns_from_s(FLUSH_PERIOD))
 
     recorded_at = [None]
 
@@ -101,22 +133,28 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     loop.on_command = lambda name, value, clock_ns: recorder.write_message(
         name, Float64(data=value), clock_ns)
     loop.on_fall = loop.on_diverge = record_end
+    loop.on_reset = lambda: recorder.write_message('fallen', Bool(data=False), loop.clock_ns)
+    loop.on_event = lambda kind, info: recorder.write_message(   # resets after falls
+        topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})), info['clock_ns'])
     total = int(round(duration * loop.rate_hz))
+    end_ns = loop.clock.at(total)   # the clock, not the steps: on_fall=reset resets those
     shown = -1
     try:
         recorder.write_message('fallen', Bool(data=False), 0)
         record_state()
-        while sim.steps < total and loop.running:
-            loop.tick(min(total - sim.steps, loop.ticks_to_publication()))
+        while loop.clock_ns < end_ns and loop.running and not recorder.failed:
+            loop.tick(min(loop.clock.steps_at(end_ns) - sim.steps, loop.ticks_to_publication()))
             if progress:
-                shown = _progress(sim.steps / total, shown)
+                shown = _progress(loop.clock_ns / end_ns, shown)
     finally:
         recorder.close()
         if progress:
             print(file=sys.stderr)
     fell = loop.fallen or loop.diverged
-    return {'output': str(output), 'duration_s': sim.time, 'steps': sim.steps,
+    return {'output': str(output), 'duration_s': s_from_ns(loop.clock_ns), 'steps': sim.steps,
             'fell': fell, 'fall_time_s': sim.time if fell else None,
+            'fall_reason': (loop.fall_reason if loop.fallen else 'diverged' if loop.diverged
+                            else None),
             'messages': recorder.message_count()}
 
 

@@ -38,6 +38,8 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
         ``mass_centres`` (spheres: 0 rear frame, 1 front frame, 2 rear wheel, 3 front wheel).
     ``fallen`` (std_msgs/Bool, reliable, transient local)  true after a fall, false after a
         reset.
+    ``events`` (std_msgs/String)  a JSON object for each reset, pause, resume and live
+        parameter change (recorded: analysis and replay go through them).
     ``/clock`` (rosgraph_msgs/Clock)  when ``publish_clock`` is true.
     ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz wall clock)  the loop statistics:
         sim_time, wall_time, real_time_factor (target and measured), steps, missed_deadlines,
@@ -59,6 +61,7 @@ Parameters: see :data:`bicycle_sim.interface.settings.SETTINGS` (also
 (0: run until SIGINT/SIGTERM), for ``DURATION=N make run``.
 """
 
+import json
 import sys
 import threading
 import time
@@ -68,7 +71,7 @@ import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
-from std_msgs.msg import Bool, Float64
+from std_msgs.msg import Bool, Float64, String
 from std_srvs.srv import SetBool, Trigger
 
 from bicycle_sim.dynamics.simulator import Simulator
@@ -141,6 +144,8 @@ class BicycleSimNode(Node):
             self._duration_timer = self.create_timer(settings['duration'], self._on_duration,
                                                      clock=steady)
         self._recorder = None
+        #: ``writing PATH failed after N messages: REASON`` once the recording failed.
+        self.recording_error = None
         if settings['record']:
             self._start_recording(settings)
         self._connect_loop()
@@ -181,11 +186,17 @@ class BicycleSimNode(Node):
             path = record_path(settings['record'])
             self._recorder = RunRecorder(path, self._loop.sim, settings, 'node',
                                          self._loop.clock_ns, topics.recorded(settings),
-                                         self.resolve_topic_name)
+                                         self.resolve_topic_name,
+                                         on_error=self._on_record_error)
         except (ValueError, RecordingError) as exc:
             raise StartupError(f'record: {exc}' if isinstance(exc, RecordingError)
                                else str(exc)) from None
         self.get_logger().info(f'recording to {path}')
+
+    def _on_record_error(self, exc):
+        """Writing the recording failed (once): log, diagnostics ERROR, exit status 1."""
+        self.recording_error = self._recorder.error_text() if self._recorder else str(exc)
+        self.get_logger().error(f'{self.recording_error}; the simulation goes on unrecorded')
 
     def _connect_loop(self):
         loop = self._loop
@@ -193,6 +204,7 @@ class BicycleSimNode(Node):
         loop.on_command = self._record_command
         loop.on_fall = self._on_fall
         loop.on_reset = self._publish_fallen
+        loop.on_event = self._send_event
         loop.on_diverge = lambda exc: self.get_logger().error(
             f'{exc}; the bicycle is stopped until reset')
         loop.on_reset_failed = lambda exc: self.get_logger().error(
@@ -212,13 +224,19 @@ class BicycleSimNode(Node):
             summary = 'loop statistics: ' + ', '.join(
                 f'{key}={value}' for key, value in self.statistics().items())
         recorder, self._recorder = getattr(self, '_recorder', None), None
-        if recorder is not None:
-            recorder.close()
-            summary = (summary or '') + f'; recording closed: {recorder.path}'
+        failed = None
+        try:
+            if recorder is not None:
+                recorder.close()
+                summary = (summary or '') + f'; recording closed: {recorder.path}'
+        except RecordingError as exc:   # logged as one line; main() exits with status 1
+            failed = self.recording_error = f'recording failed: {exc} (those are readable)'
         result = super().destroy_node()
-        if summary is not None:
-            # Not the node's logger: after SIGINT its /rosout publisher is gone.
-            rclpy.logging.get_logger(logger_name).info(summary)
+        # Not the node's logger: after SIGINT its /rosout publisher is gone.
+        for log, text in ((rclpy.logging.get_logger(logger_name).info, summary),
+                          (rclpy.logging.get_logger(logger_name).error, failed)):
+            if text is not None:
+                log(text)
         return result
 
     def _on_duration(self):
@@ -231,11 +249,11 @@ class BicycleSimNode(Node):
     def _on_fall(self, roll):
         loop = self._loop
         action = loop.settings['on_fall']
-        self.get_logger().warn(
+        self.get_logger().warn(   # throttled: with on_fall=reset falls can follow at once
             f'the bicycle fell at t = {loop.sim.time:.3f} s after reset (clock '
-            f'{s_from_ns(loop.clock_ns):.3f} s): roll = {roll:.4f} rad, beyond fall_angle '
-            f'{loop.fall_angle:.4f} rad; on_fall={action}'
-            + (': stopped until reset' if action == 'stop' else ': resetting'))
+            f'{s_from_ns(loop.clock_ns):.3f} s, fall {loop.falls}): {loop.fall_text(roll)}; '
+            f'on_fall={action}' + (': stopped until reset' if action == 'stop'
+                                   else ': resetting'), throttle_duration_sec=_THROTTLE)
         self._publish_fallen()
 
     # --------------------------------------------------------------------------------------
@@ -268,6 +286,10 @@ class BicycleSimNode(Node):
                     scheduler.advance(chunk)
                     n -= chunk
         except Exception as exc:  # noqa: B902 - report, never die silently
+            if self._stop.is_set() or not self.context.ok():
+                # Stopping, or the context was shut down under the thread (not by run(),
+                # which stops the thread first): a publish failed because of that, the end.
+                return
             self.get_logger().fatal(f'stepping thread failed: {exc!r}; stopping the node')
             self.failure = exc
             if not self.finished.done():
@@ -277,13 +299,17 @@ class BicycleSimNode(Node):
     # publishing
 
     def _publish(self):
-        """Publish (and record) the current state on every state topic and /clock."""
+        """Publish (and record) the current state on every state topic and /clock.
+
+        Under the loop's lock, as events and commands are recorded: the file has them in the
+        order they happened (a reset at a frozen clock is after the states before it).
+        """
         with self._loop.lock:
             snap = Snapshot(self._loop.sim, self._loop.clock_ns)
-        for topic, msg in self._messages.update(snap).items():
-            self._send(topic, msg, snap.clock_ns)
-        if '/clock' in self._topic_publishers:
-            self._send('/clock', self._messages.clock, snap.clock_ns)
+            for topic, msg in self._messages.update(snap).items():
+                self._send(topic, msg, snap.clock_ns)
+            if '/clock' in self._topic_publishers:
+                self._send('/clock', self._messages.clock, snap.clock_ns)
 
     def _send(self, topic, msg, clock_ns):
         """Publish msg; when recording, serialise it once and publish and record the bytes."""
@@ -292,6 +318,11 @@ class BicycleSimNode(Node):
         else:
             data = self._recorder.write_message(topic, msg, clock_ns)
             self._topic_publishers[topic].publish(data)
+
+    def _send_event(self, kind, info):
+        """Publish (and record) a loop event as JSON on ``events`` (under the loop's lock)."""
+        self._send(topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})),
+                   info['clock_ns'])
 
     def _record_command(self, name, value, clock_ns):
         """Add a command to the recording (if any), as received, at the clock it took effect."""
@@ -339,6 +370,8 @@ class BicycleSimNode(Node):
         level, message = {'diverged': (DiagnosticStatus.ERROR, 'integration failed'),
                           'fallen': (DiagnosticStatus.WARN, 'fallen')}.get(
             values['state'], (DiagnosticStatus.OK, values['state']))
+        if self.recording_error is not None:
+            level, message = DiagnosticStatus.ERROR, f'recording failed: {self.recording_error}'
         status.level, status.message = level, message
         status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
         msg = DiagnosticArray(status=[status])
@@ -381,12 +414,9 @@ class BicycleSimNode(Node):
 
     def _validate_settings(self, parameters):
         """Refuse a live update that is invalid (types and ranges are checked by rclpy)."""
-        def check(name, value):
-            if name == 'publish_rate_hz':
-                st.publish_ratio(self._rate_hz, value)
-            elif name == 'on_fall':
-                st.check_on_fall(value)
-        return validation_result(parameters, st.SPECS, check)
+        changes = {p.name: p.value for p in parameters if p.name in st.SPECS}
+        return validation_result(parameters, st.SPECS, lambda name, value: st.check_change(
+            self._loop.settings, changes, name))
 
     def _apply_settings(self, parameters):
         changes = {p.name: p.value for p in parameters if p.name in st.SPECS}
@@ -399,7 +429,10 @@ class BicycleSimNode(Node):
 def main(args=None):
     """The ``bicycle_sim_node`` executable (see :func:`bicycle_sim.ros.runner.run`)."""
     sys.setswitchinterval(SWITCH_INTERVAL)
-    return run(BicycleSimNode, NODE_NAME, args)
+    nodes = []
+    status = run(lambda: nodes.append(BicycleSimNode()) or nodes[-1], NODE_NAME, args)
+    failed = status == 0 and nodes and nodes[0].recording_error is not None
+    return 1 if failed else status   # a failed recording: one error line, status 1
 
 
 if __name__ == '__main__':

@@ -5,7 +5,8 @@ types, with the offered QoS of the recording (reliability, durability, depth; wh
 another tool does not say comes from the topic table, :mod:`bicycle_sim.interface.topics`),
 spaced by their recorded log times divided by ``rate``.  With ``--clock``, /clock carries the
 recorded time (every message's log time, and at least every 10 ms of recorded time), so nodes
-with use_sim_time follow the recording.  ``--loop`` starts over at the end.
+with use_sim_time follow the recording.  ``--loop`` starts over at the end, at the earliest
+:data:`MIN_LOOP_PERIOD` after the pass began (no busy loop over a recording spanning no time).
 """
 
 import threading
@@ -16,6 +17,8 @@ from bicycle_sim.interface.topics import DEFAULT_QOS, TOPICS
 from bicycle_sim.loop.clock import s_from_ns
 
 CLOCK_PERIOD_NS = 10_000_000
+#: Shortest wall time [s] of one pass with ``--loop`` (one /clock period).
+MIN_LOOP_PERIOD = s_from_ns(CLOCK_PERIOD_NS)
 
 
 def table_qos(topic):
@@ -97,6 +100,11 @@ def play(node, path, rate=1.0, clock=False, loop=False, topics=None, stop=None, 
             published += 1
         if not loop:
             break
+        # At least MIN_LOOP_PERIOD of wall time per pass: a recording spanning no time (all
+        # messages at one stamp) would otherwise start over at once, again and again.
+        span = s_from_ns(messages[-1].log_time - t0) / rate
+        if _sleep_until(start_wall + max(span, MIN_LOOP_PERIOD), stop):
+            break
     return published
 
 
@@ -111,13 +119,18 @@ def _sleep_until(deadline, stop):
 def run(path, rate=1.0, clock=False, loop=False, topics=None, delay=1.0):
     """Play a recording from a node of its own until the end, Ctrl-C or SIGTERM.
 
-    Returns (messages published, error text or None).
+    Returns (messages published, error text or None): any failure of the publishing thread
+    is the error text (the caller exits non-zero, as when nothing was published).
     """
     import rclpy
     from rclpy.executors import ExternalShutdownException
-    rclpy.init()
-    node = rclpy.create_node('bicycle_sim_play')
+
+    from bicycle_sim.ros.runner import StopSignals
     stop = threading.Event()
+    # SIGINT / SIGTERM set stop: the publishing thread ends before the context is shut down.
+    signals = StopSignals(stop).install()
+    rclpy.init(signal_handler_options=signals.options)
+    node = rclpy.create_node('bicycle_sim_play')
     result = {}
 
     def publish():
@@ -125,6 +138,8 @@ def run(path, rate=1.0, clock=False, loop=False, topics=None, delay=1.0):
             result['n'] = play(node, path, rate, clock, loop, topics, stop, delay)
         except recording.RecordingError as exc:
             result['error'] = str(exc)
+        except Exception as exc:   # noqa: B902 - one error line and a non-zero exit, no trace
+            result['error'] = f'playing {path} failed: {type(exc).__name__}: {exc}'
         finally:
             stop.set()
     thread = threading.Thread(target=publish, daemon=True)
@@ -138,4 +153,5 @@ def run(path, rate=1.0, clock=False, loop=False, topics=None, delay=1.0):
         thread.join(timeout=2.0)
         node.destroy_node()
         rclpy.try_shutdown()
+        signals.restore()
     return result.get('n', 0), result.get('error')

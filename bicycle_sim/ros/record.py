@@ -26,12 +26,16 @@ class RunRecorder:
 
     ``resolve`` maps a topic name of the table to the recorded (absolute) name, e.g. the
     node's ``resolve_topic_name``.  Raises RecordingError when the file cannot be created.
+    ``flush_every_ns`` and ``on_error``: see :class:`McapRecorder` (headless runs flush on log
+    time; the node is told of a failed write through ``on_error``).
     """
 
-    def __init__(self, path, sim, settings, source, clock_ns, specs, resolve):
+    def __init__(self, path, sim, settings, source, clock_ns, specs, resolve,
+                 flush_every_ns=None, on_error=None):
         self.names = {spec.name: resolve(spec.name) for spec in specs}
         settings = {k: v for k, v in settings.items() if k != 'record'}
-        self.recorder = McapRecorder(path, run_metadata(sim, settings, source, clock_ns))
+        self.recorder = McapRecorder(path, run_metadata(sim, settings, source, clock_ns),
+                                     flush_every_ns=flush_every_ns, on_error=on_error)
         for spec in specs:
             self.recorder.add_topic(self.names[spec.name], spec.type,
                                     qos_profile(**spec.qos._asdict()))
@@ -55,6 +59,15 @@ class RunRecorder:
         """Messages written so far."""
         return sum(self.recorder.message_counts.values())
 
+    @property
+    def failed(self):
+        """True once writing the file failed (McapRecorder.failed)."""
+        return self.recorder.failed
+
+    def error_text(self):
+        """``writing PATH failed after N messages: REASON``, or None."""
+        return self.recorder.error_text()
+
     def close(self):
-        """Finish the file (see McapRecorder.close)."""
+        """Finish the file (see McapRecorder.close: RecordingError if writing failed)."""
         self.recorder.close()

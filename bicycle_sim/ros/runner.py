@@ -1,40 +1,125 @@
-"""Running a node process the Jazzy way: :func:`run` and :class:`StartupError`."""
+"""Running a node process the Jazzy way: :func:`run` (with :class:`StopSignals`), StartupError."""
+
+import signal
+import threading
 
 import rclpy
-from rclpy.executors import ExternalShutdownException
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
 
 from bicycle_sim.errors import BicycleSimError
+
+#: The longest [s] the main loop waits between looks at the stop conditions (a signal is
+#: handled, and a ``finished`` set from another thread noticed, within about this long).
+POLL = 0.05
 
 
 class StartupError(BicycleSimError):
     """The node cannot start (bad settings or bicycle file); the message says why."""
 
 
+class StopSignals:
+    """SIGINT and SIGTERM as a request to stop, in place of rclpy's signal handlers.
+
+    rclpy's handlers (``SignalHandlerOptions.ALL``) shut the context down at once, from a
+    thread of their own, while the node's threads may still be publishing (they then fail
+    with RCLError: "publisher's context is invalid").  With these the signal only sets
+    ``requested`` (a threading.Event, or the one given); the main loop then ends, the node
+    stops its threads and closes its recording, and only then is the context shut down.  A
+    second signal while stopping raises KeyboardInterrupt (stop now).
+
+    A context manager: installs the handlers on entry (only possible in the main thread;
+    elsewhere ``installed`` is False and rclpy's handlers should be kept), restores the
+    previous ones on exit.  ``options`` is the matching ``signal_handler_options`` of
+    ``rclpy.init``.
+    """
+
+    SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+    def __init__(self, requested=None):
+        self.requested = threading.Event() if requested is None else requested
+        self._previous = {}
+
+    @property
+    def installed(self):
+        return bool(self._previous)
+
+    @property
+    def options(self):
+        return SignalHandlerOptions.NO if self.installed else SignalHandlerOptions.ALL
+
+    def install(self):
+        """Install the handlers (in the main thread only); return self."""
+        if threading.current_thread() is threading.main_thread():
+            for sig in self.SIGNALS:
+                self._previous[sig] = signal.signal(sig, self._handle)
+        return self
+
+    def restore(self):
+        """Put the previous handlers back."""
+        for sig, handler in self._previous.items():
+            signal.signal(sig, handler)
+        self._previous.clear()
+
+    def __enter__(self):
+        return self.install()
+
+    def __exit__(self, *exc):
+        self.restore()
+
+    def _handle(self, signum, frame):
+        if self.requested.is_set():
+            raise KeyboardInterrupt
+        self.requested.set()
+
+
+def spin(node, stop, poll=POLL):
+    """Execute the node's callbacks until its ``finished`` future is done, ``stop`` is set or
+    the context is shut down.
+
+    Not ``rclpy.spin_until_future_complete``: in Jazzy (rclpy 7.1) it adds a done callback
+    to the future at every callback it executes (ros2/rclpy#1371), so a node taking commands
+    at 200 Hz grew by about 0.17 MB/s.  A timer of ``poll`` seconds wakes the wait, so that
+    Python runs the signal handlers (the main thread is otherwise blocked in rcl_wait).
+    """
+    executor = SingleThreadedExecutor(context=node.context)
+    executor.add_node(node)
+    wake = node.create_timer(poll, lambda: None)
+    try:
+        while not stop.is_set() and not node.finished.done() and node.context.ok():
+            executor.spin_once()
+    finally:
+        node.destroy_timer(wake)
+        executor.remove_node(node)
+        executor.shutdown(timeout_sec=0.0)
+
+
 def run(make_node, name, args=None):
     """Run a node until SIGINT, SIGTERM or its ``finished`` future; return the exit status.
 
     Jazzy pattern: rclpy.init(); spin; KeyboardInterrupt and ExternalShutdownException end the
-    spin quietly; finally destroy the node and try_shutdown.  rclpy's own signal handlers
-    (SignalHandlerOptions.ALL, the default of rclpy.init) cover SIGTERM as well as SIGINT: they
-    shut the context down, so the spin ends with ExternalShutdownException on the same path.
-    Exit status 1 when the node cannot start (a StartupError: the message says why) or it
-    reports a ``failure``.
+    spin quietly; finally destroy the node and try_shutdown.  SIGINT and SIGTERM are handled
+    by :class:`StopSignals` (in the main thread; elsewhere by rclpy's handlers): the spin ends,
+    the node is destroyed (it stops its threads first) while the context is still valid, then
+    the context is shut down.  Exit status 1 when the node cannot start (a StartupError: the
+    message says why) or it reports a ``failure``.
     """
-    rclpy.init(args=args)
-    node = None
-    status = 0
-    try:
-        node = make_node()
-        rclpy.spin_until_future_complete(node, node.finished)
-        if getattr(node, 'failure', None) is not None:
+    with StopSignals() as signals:
+        rclpy.init(args=args, signal_handler_options=signals.options)
+        node = None
+        status = 0
+        try:
+            node = make_node()
+            spin(node, signals.requested)
+            if getattr(node, 'failure', None) is not None:
+                status = 1
+        except (KeyboardInterrupt, ExternalShutdownException):
+            pass
+        except StartupError as exc:
+            rclpy.logging.get_logger(name).fatal(str(exc))
             status = 1
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    except StartupError as exc:
-        rclpy.logging.get_logger(name).fatal(str(exc))
-        status = 1
-    finally:
-        if node is not None:
-            node.destroy_node()
-        rclpy.try_shutdown()
+        finally:
+            if node is not None:
+                node.destroy_node()
+            rclpy.try_shutdown()
     return status
