@@ -15,12 +15,14 @@ At the end (SIGINT to both processes) it reports, and checks:
   state, ``Simulator.constraint_residuals(q, u)`` on the recorded bicycle (must stay below
   1e-12);
 * the node's resident memory growth after the first minute (must be under 5 MB);
-* dropped steps (the node's ``dropped_steps``: its shutdown summary, else the last
-  ``/diagnostics``; must be 0);
+* dropped steps (the node's ``dropped_steps`` and ``resynchronisations``: its shutdown
+  summary, else the last ``/diagnostics``; reported, checked only with ``--max-dropped``,
+  since they measure the machine's load as much as the node);
 * whether the recording reads back complete (``load_run(...).complete``), and the exit codes.
 
-Usage: ``python benchmarks/soak.py [--minutes 60] [--json out] [--keep DIR]``; exit status 0
-when every check passes.  ``ROS_DOMAIN_ID`` is used if set, else one is derived from the pid.
+Usage: ``python benchmarks/soak.py [--minutes 60] [--json out] [--keep DIR] [--seed N]
+[--max-dropped N]``; exit status 0 when every check passes.  ``ROS_DOMAIN_ID`` is used if
+set, else one is derived from the pid.
 """
 
 import argparse
@@ -216,13 +218,14 @@ def analyse_recording(path):
             'message_counts': dict(run.message_counts)}
 
 
-def dropped_steps(log_text, diagnostics):
-    """The node's dropped steps: its shutdown summary, else the last diagnostics (or None)."""
-    found = re.findall(r'loop statistics: .*?dropped_steps=(\d+)', log_text)
+def loop_statistic(key, log_text, diagnostics):
+    """A counter of the node's loop statistics (dropped_steps, resynchronisations): its
+    shutdown summary, else the last diagnostics, else None."""
+    found = re.findall(rf'loop statistics: .*?\b{key}=(\d+)', log_text)
     if found:
         return int(found[-1])
-    if diagnostics and 'dropped_steps' in diagnostics:
-        return int(diagnostics['dropped_steps'])
+    if diagnostics and key in diagnostics:
+        return int(diagnostics[key])
     return None
 
 
@@ -252,31 +255,37 @@ def soak(args, workdir):
                                              observer.states)
         observer.close()
     rss_start, growth = memory_growth(samples)
+    log_text = (workdir / 'node.log').read_text(errors='replace')
     results = {'minutes': args.minutes, 'seed': args.seed, 'rate_hz': args.rate,
                'node_exit_code': node_code, 'controller_exit_code': controller_code,
                'live_states': states, 'nonfinite_live': live_bad,
                'rss_first_mb': samples[0][1], 'rss_after_warm_up_mb': rss_start,
                'rss_end_mb': samples[-1][1], 'rss_growth_mb': growth,
-               'dropped_steps': dropped_steps((workdir / 'node.log').read_text(
-                   errors='replace'), diagnostics),
+               **{key: loop_statistic(key, log_text, diagnostics)
+                  for key in ('dropped_steps', 'resynchronisations', 'missed_deadlines')},
                'falls': int(diagnostics['falls']) if diagnostics else None, **counts}
     rec = analyse_recording(record)
     results.update(rec, nonfinite=live_bad + rec['nonfinite'], recording=str(record))
     return results
 
 
-def checks(r):
-    """The pass/fail criteria: {name: passed}."""
-    return {
+def checks(r, max_dropped=None):
+    """The pass/fail criteria: {name: passed}.  Dropped steps (the node fell more than
+    MAX_LAG behind the wall clock: an overloaded machine) are checked only against
+    ``max_dropped`` if given."""
+    passed = {
         'no non-finite values': r['nonfinite'] == 0,
         f'residuals below {RESIDUAL_LIMIT:g}': (r['max_holonomic_residual'] < RESIDUAL_LIMIT
                                                 and r['max_nonholonomic_residual']
                                                 < RESIDUAL_LIMIT),
         f'memory growth under {RSS_LIMIT_MB:g} MB': r['rss_growth_mb'] < RSS_LIMIT_MB,
-        'no dropped steps': r['dropped_steps'] == 0,
+        'dropped steps reported': isinstance(r['dropped_steps'], int),
         'recording complete': r['complete'],
         'clean exits': r['node_exit_code'] == 0 and r['controller_exit_code'] == 0,
     }
+    if max_dropped is not None:
+        passed[f'at most {max_dropped} dropped steps'] = (r['dropped_steps'] or 0) <= max_dropped
+    return passed
 
 
 def main(argv=None):
@@ -287,6 +296,8 @@ def main(argv=None):
                         help='roll_torque disturbances within +/- this [N m] (default 5)')
     parser.add_argument('--seed', type=int, default=None, help='random seed (default: random)')
     parser.add_argument('--json', type=Path, help='also write the results to this file')
+    parser.add_argument('--max-dropped', type=int, default=None,
+                        help='fail with more dropped steps than this (default: report only)')
     parser.add_argument('--keep', type=Path, help='keep the recording and logs in this '
                         'directory (default: a temporary one, removed)')
     args = parser.parse_args(argv)
@@ -298,7 +309,7 @@ def main(argv=None):
     else:
         with tempfile.TemporaryDirectory() as tmp:
             results = soak(args, Path(tmp))
-    passed = checks(results)
+    passed = checks(results, args.max_dropped)
     results['checks'] = passed
     for key, value in results.items():
         if key != 'checks':

@@ -187,8 +187,9 @@ def test_node_recording_on_a_full_disk_errors_once_and_runs_on(tmp_path, probe):
     errors = [line for line in text.splitlines() if 'failed after' in line]
     # one at the failure, one at the exit: both ERROR, both the same figures
     assert len(errors) == 2 and all('ERROR' in line for line in errors), text
-    name, kept, reason = _failed_after(errors[0].split(';')[0])
+    name, _, reason = _failed_after(errors[0].split(';')[0])
     assert reason.startswith(ENOSPC_TEXT) and name == str(path)
+    _, kept, _ = _failed_after(errors[-1].split(' (')[0])   # at exit: the file's final count
     assert len(recording.read_mcap(path).messages) == kept > 0
 
 

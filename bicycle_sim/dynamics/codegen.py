@@ -17,7 +17,14 @@ sympy, Python or the C compiler change:
     compiled key (:func:`compiled_key`) adds the compiler and its flags to the model key.
 
 The cache directory is ``$BICYCLE_SIM_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/bicycle_sim``,
-else ``~/.cache/bicycle_sim``.  Nothing here imports sympy unless the cache must be built.
+else ``~/.cache/bicycle_sim``.  The expressions live in ``<model key>/``, the library and its
+``model.c`` in ``model-<compiled key>/``; each such unit is built in a temporary directory
+beside it, with a ``manifest.json`` of the sha256 of every file, and renamed into place
+atomically.  Before anything is loaded the unit is checked against its manifest; a mismatch is
+rebuilt with a warning naming the file.  A cache directory not owned by the user, writable by
+group or others, or that cannot be written when a build is needed, is refused with a warning
+and a private temporary cache (mode 0700) is used for the rest of the process.  Nothing here
+imports sympy unless the cache must be built.
 """
 
 import atexit

@@ -291,7 +291,7 @@ class _Scan:
             if opcode in (0x0F, 0x02):   # DataEnd, Footer: the end of the data section
                 self._end_chunk()
                 if opcode == 0x0F and rec.data_section_crc and \
-                        zlib.crc32(data[:pos]) != rec.data_section_crc:
+                        zlib.crc32(memoryview(data)[:pos]) != rec.data_section_crc:
                     self.notes.append('the data section fails its CRC')
                 return
             self._record(rec)

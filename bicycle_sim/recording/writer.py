@@ -236,9 +236,14 @@ class McapRecorder:
                 self._fail(exc)
 
     def _fail(self, exc):
+        if self._error is not None:
+            return
+        try:
+            self._file.flush()   # what the disk still takes
+        except OSError:
+            pass
+        self._on_disk = self._count_on_disk()
         with self._flushed:
-            if self._error is not None:
-                return
             self._error = exc
             self._flushed.notify_all()
         if self.on_error is not None:
@@ -308,7 +313,17 @@ class McapRecorder:
                 self._file.close()
             except OSError:
                 pass   # the buffered bytes cannot be written either
+            self._on_disk = self._count_on_disk()
             raise RecordingError(self.error_text())
+
+    def _count_on_disk(self):
+        """The messages the file holds, readable (read back: a chunk may be whole on disk
+        although the write of its indexes failed)."""
+        from bicycle_sim.recording.reader import read_mcap
+        try:
+            return len(read_mcap(self.path, decode=False).messages)
+        except RecordingError:
+            return 0
 
     def _bag_metadata(self):
         start = self._first or 0

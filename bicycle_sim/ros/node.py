@@ -301,15 +301,18 @@ class BicycleSimNode(Node):
     def _publish(self):
         """Publish (and record) the current state on every state topic and /clock.
 
-        Under the loop's lock, as events and commands are recorded: the file has them in the
+        Recorded under the loop's lock, as events and commands are: the file has them in the
         order they happened (a reset at a frozen clock is after the states before it).
         """
         with self._loop.lock:
             snap = Snapshot(self._loop.sim, self._loop.clock_ns)
-            for topic, msg in self._messages.update(snap).items():
-                self._send(topic, msg, snap.clock_ns)
+            out = list(self._messages.update(snap).items())
             if '/clock' in self._topic_publishers:
-                self._send('/clock', self._messages.clock, snap.clock_ns)
+                out.append(('/clock', self._messages.clock))
+            if self._recorder is not None:
+                out = [(t, self._recorder.write_message(t, m, snap.clock_ns)) for t, m in out]
+        for topic, msg in out:
+            self._topic_publishers[topic].publish(msg)
 
     def _send(self, topic, msg, clock_ns):
         """Publish msg; when recording, serialise it once and publish and record the bytes."""
