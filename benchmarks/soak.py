@@ -261,6 +261,7 @@ def soak(args, workdir):
                'live_states': states, 'nonfinite_live': live_bad,
                'rss_first_mb': samples[0][1], 'rss_after_warm_up_mb': rss_start,
                'rss_end_mb': samples[-1][1], 'rss_growth_mb': growth,
+               'rss_mb_every_10_s': [round(rss, 2) for _, rss in samples[::10]],
                **{key: loop_statistic(key, log_text, diagnostics)
                   for key in ('dropped_steps', 'resynchronisations', 'missed_deadlines')},
                'falls': int(diagnostics['falls']) if diagnostics else None, **counts}

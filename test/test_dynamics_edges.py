@@ -239,9 +239,9 @@ def test_reset_near_the_roll_limit_keeps_everything_above_the_ground(sim):
         assert sim.points()[name][2] < 0.0, name
 
 
-# (Not 2**31: unchecked code would take it, hours of work.)
+# Counts that unchecked code wraps to few steps modulo 2**64 (not 2**31: hours of work).
 @pytest.mark.parametrize('n', [0, -1, 2**63, 2**64, 2**64 + 5, np.uint64(2**64 - 1),
-                               np.int64(-2**63), 10**30])
+                               np.int64(-2**63), 3 * 2**64 + 2])
 def test_step_refuses_counts_outside_the_c_range(sim, n):
     sim.reset(speed=4.0)
     with pytest.raises(ValueError, match=r'n must be an integer in \[1, 2147483647\]'):

@@ -79,13 +79,14 @@ class SimulationLoop:
         if abs(sim.dt * self.rate_hz - 1.0) > 1e-12:
             raise ValueError(f'the simulator step {sim.dt!r} s is not 1 / rate_hz '
                              f'({self.rate_hz} Hz)')
-        self.settings = {}
-        self.on_event = _nothing
-        self.commands = TorqueCommands(dict.fromkeys(NAMES, 0.0), 0)
-        self.configure(settings)
+        self.on_publish = self.on_command = self.on_fall = _nothing
+        self.on_diverge = self.on_reset = self.on_reset_failed = self.on_event = _nothing
         self.lock = threading.RLock()
         self.clock = StepClock(self.rate_hz, clock_ns)
         self.clock_ns = int(clock_ns)
+        self.settings = {}
+        self.commands = TorqueCommands(dict.fromkeys(NAMES, 0.0), 0)
+        self.configure(settings)
         self.paused = False
         self.fallen = False
         self.diverged = False
@@ -95,8 +96,6 @@ class SimulationLoop:
         self.phase = 0
         self._events = sorted(events, key=lambda e: e[0])
         self._next_event = 0
-        self.on_publish = self.on_command = self.on_fall = _nothing
-        self.on_diverge = self.on_reset = self.on_reset_failed = self.on_event = _nothing
         if reset:
             self.reset()
 
@@ -118,8 +117,7 @@ class SimulationLoop:
         self.commands.limits = {n: float(settings['max_' + n]) for n in NAMES}
         self.commands.timeout_ns = ns_from_s(settings['command_timeout'])
         if changes:
-            self.on_event('settings', {'clock_ns': getattr(self, 'clock_ns', 0),
-                                       'settings': dict(changes)})
+            self.on_event('settings', {'clock_ns': self.clock_ns, 'settings': dict(changes)})
 
     def initial_conditions(self):
         """Keyword arguments of ``Simulator.reset`` from the settings' initial conditions."""
