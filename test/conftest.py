@@ -319,10 +319,16 @@ class Probe(RosContext):
         self.commands[name].publish(Float64(data=float(value)))
 
     def delivered(self, name, timeout=5.0):
-        """Wait until the node has acknowledged every command published on ``name``."""
+        """Wait until the node has acknowledged every command published on ``name``.
+
+        Polled in short waits: ``wait_for_all_acked`` holds the GIL while it waits (Fast DDS
+        acknowledges at its heartbeat, up to about 3 s), which would stop this probe's
+        executor from taking its messages, and the node's publishers keep only the last 10.
+        """
         from rclpy.duration import Duration
-        assert self.commands[name].wait_for_all_acked(Duration(seconds=timeout)), \
-            f'{name} commands not acknowledged within {timeout} s'
+        publisher = self.commands[name]
+        wait_until(lambda: publisher.wait_for_all_acked(Duration(nanoseconds=2_000_000)),
+                   timeout, f'the {name} commands to be acknowledged')
 
     def fresh_state(self, after_clock=None, timeout=5.0):
         """Wait for a state message published after now (and stamped >= after_clock)."""

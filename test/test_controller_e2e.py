@@ -45,7 +45,8 @@ class Recorder:
     def __init__(self, node, namespace):
         self.node = node
         self.lock = threading.Lock()
-        self.samples = []        # (stamp [s], roll [rad], forward speed [m/s], roll_rate)
+        self.samples = []        # (stamp [s], roll [rad], forward speed [m/s], roll_rate,
+        #                           steer [rad])
         self.fallen = None
         self.steer_commands = []
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -66,7 +67,7 @@ class Recorder:
         stamp = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
         with self.lock:
             self.samples.append((stamp, msg.position[i['roll']], speed,
-                                 msg.velocity[i['roll']]))
+                                 msg.velocity[i['roll']], msg.position[i['steer']]))
 
     def _on_fallen(self, msg):
         with self.lock:
@@ -218,12 +219,13 @@ def test_without_the_controller_the_bicycle_falls(ros_node, tmp_path, speed):
             start = len(recorder.samples)
         recorder.wait_for(lambda: len(recorder.samples) > start + 2, 5.0, 'frozen state')
         with recorder.lock:
-            stamp, roll, _, _ = recorder.samples[-1]
+            stamp, roll, _, _, steer = recorder.samples[-1]
     finally:
         processes.stop()
         recorder.close()
-    # The clock starts at 0 with the initial conditions: the stamp is the time of the fall.
-    assert abs(roll) > math.pi / 4, processes.logs()
+    # The clock starts at 0 with the initial conditions: the stamp is the time of the fall, by
+    # roll (beyond fall_angle) or by steer (beyond steer_limit, short of the singularity).
+    assert abs(roll) > math.pi / 4 or abs(steer) > 1.4, processes.logs()
     assert stamp < RUN, processes.logs()
 
 
