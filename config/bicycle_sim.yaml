@@ -30,3 +30,4 @@
     base_frame_id: base_link       # (read-only)
     record: ''                     # MCAP file (*.mcap) or directory for <timestamp>.mcap; '' = off (read-only)
     duration: 0.0                  # stop after this many wall-clock seconds; 0 = run forever (read-only)
+    start_paused: false            # start paused until the pause service resumes it (read-only)

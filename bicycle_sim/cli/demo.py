@@ -1,9 +1,11 @@
 """``bicycle_sim demo`` (what ``make run`` does): the node, optionally the controller, a recording.
 
-Starts ``balance_controller`` (with ``--controller``) and then ``bicycle_sim_node`` as separate
-processes over DDS, records the run to ``<record-dir>/<timestamp>.mcap``, and when the node
-stops (after ``--duration`` seconds, or on Ctrl-C) stops the controller and prints the analysis
-summary of the recording.  Without ros2 launch this is the launch file.
+Starts ``balance_controller`` (with ``--controller``) and ``bicycle_sim_node`` as separate
+processes over DDS, records the run to ``<record-dir>/<timestamp>.mcap``; with the controller
+the node starts paused (``start_paused``) and is resumed once the controller answers its state
+messages, so the ride is controlled from its first step.  When the node stops (after
+``--duration`` seconds, or on Ctrl-C) it stops the controller and prints the analysis summary
+of the recording.  Without ros2 launch this is the launch file.
 """
 
 import argparse
@@ -17,8 +19,8 @@ import time
 from bicycle_sim.cli.common import bounded_float
 from bicycle_sim.interface.settings import SPECS
 
-#: Time [s] the controller gets to design its gains and start before the simulator starts.
-CONTROLLER_HEAD_START = 3.0
+#: How long [s] the demo waits for the controller to answer the (paused) simulator.
+CONTROLLER_TIMEOUT = 60.0
 
 
 def _executable(name):
@@ -37,6 +39,39 @@ def _stop(proc, timeout=5.0):
             proc.kill()
             proc.wait()
     return proc.returncode
+
+
+def _start_when_controlled(node_process):
+    """Resume the paused simulator once the controller answers its states; False if the
+    controller does not within :data:`CONTROLLER_TIMEOUT` (or the simulator exits)."""
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.signals import SignalHandlerOptions
+    from std_msgs.msg import Float64
+    from std_srvs.srv import SetBool
+
+    context = rclpy.Context()
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        node = rclpy.create_node('bicycle_sim_demo', context=context)
+        answers = []
+        # Non-zero: the law's answer to the frozen state (roll rate 0.5 rad/s), not the zero
+        # torques the controller publishes while it waits for states.
+        node.create_subscription(Float64, 'steer_torque',
+                                 lambda msg: msg.data != 0.0 and answers.append(msg.data), 10)
+        pause = node.create_client(SetBool, 'pause')
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(node)
+        deadline = time.monotonic() + CONTROLLER_TIMEOUT
+        while len(answers) < 10 or not pause.service_is_ready():
+            if time.monotonic() > deadline or node_process.poll() is not None:
+                return False
+            executor.spin_once(timeout_sec=0.05)
+        future = pause.call_async(SetBool.Request(data=False))
+        executor.spin_until_future_complete(future, timeout_sec=10.0)
+        return future.done() and future.result().success
+    finally:
+        rclpy.try_shutdown(context=context)
 
 
 def main(argv=None):
@@ -63,13 +98,23 @@ def main(argv=None):
             procs.append(subprocess.Popen([
                 _executable('balance_controller'), '--ros-args',
                 '-p', f'target_speed:={float(args.speed)!r}']))
-            time.sleep(CONTROLLER_HEAD_START)
         node = subprocess.Popen([
             _executable('bicycle_sim_node'), '--ros-args',
             '-p', f'record:={path}', '-p', f'initial_speed:={float(args.speed)!r}',
-            '-p', f'duration:={float(args.duration)!r}'])
+            # With the controller the demo itself ends the ride, --duration after resuming.
+            '-p', f'duration:={0.0 if args.controller else float(args.duration)!r}',
+            '-p', f'start_paused:={"true" if args.controller else "false"}'])
         procs.append(node)
         try:
+            if args.controller and not _start_when_controlled(node):
+                print('bicycle_sim demo: error: the controller did not answer the simulator '
+                      f'within {CONTROLLER_TIMEOUT:g} s', file=sys.stderr)
+                return 1
+            if args.controller and args.duration > 0:
+                try:
+                    node.wait(args.duration)
+                except subprocess.TimeoutExpired:
+                    _stop(node)
             node.wait()
         except KeyboardInterrupt:   # Ctrl-C reaches the children too; wait for them
             node.wait()

@@ -81,6 +81,8 @@ SETTINGS = (
                 '<YYYYmmdd-HHMMSS>.mcap is created; empty = no recording.', read_only=True),
     SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
                 '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+    SettingSpec('start_paused', False, 'Start paused (the state is published, the clock '
+                'stands still) until the pause service is called with false.', read_only=True),
 )
 SPECS = {spec.name: spec for spec in SETTINGS}
 ON_FALL_CHOICES = ('stop', 'reset')

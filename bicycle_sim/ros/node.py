@@ -149,6 +149,8 @@ class BicycleSimNode(Node):
         if settings['record']:
             self._start_recording(settings)
         self._connect_loop()
+        if settings['start_paused']:
+            self._loop.pause(True)
         self._publish_fallen()
 
         self._stop = threading.Event()
