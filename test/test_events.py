@@ -358,3 +358,26 @@ def test_node_run_with_resets_pause_and_live_settings_replays_exactly(
     jumps = [j for j, _ in _jumps(run).values()]
     assert len(jumps) == 2 and min(jumps) > 0.5   # at 4.6 m/s it was well away from the start
     assert summary['distance_m'] == pytest.approx(_episode_distance(run), rel=1e-12)
+
+
+@pytest.mark.slow
+def test_node_started_paused_waits_for_the_pause_service(tmp_path, node_process, probe):
+    pytest.importorskip('rclpy')
+    path = tmp_path / 'paused.mcap'
+    node = node_process(('record', str(path)), ('start_paused', 'true'))
+    bike = probe()
+    try:
+        bike.wait_ready()
+        # The state keeps coming, at the clock 0 of the initial conditions.
+        bike.wait_for(lambda: len(bike.messages['state']) >= 20, 10.0, '20 states')
+        assert {stamp(m) for _, m in bike.messages['state']} == {0.0}
+        assert bike.pause(False) == 0.0
+        bike.wait_for(lambda: stamp(bike.latest('state')) >= 0.2, 10.0, 'the clock to run')
+    finally:
+        bike.close()
+        code, _ = node.stop()
+    assert code == 0, node.log()
+    run = runs.load_run(path)
+    # (the initial state is the run's metadata, not an event)
+    assert [(e.kind, e.clock_ns) for e in run.events] == [('pause', 0), ('resume', 0)]
+    assert replay.replay(run)['max_state_deviation'] < 1e-9
