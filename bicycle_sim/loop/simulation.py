@@ -92,6 +92,8 @@ class SimulationLoop:
         self.diverged = False
         self.falls = 0
         self.fall_reason = None   # of the last fall: 'roll' or 'steer'
+        #: False: no fall detection (replay of a recording whose resets say where it fell).
+        self.detect_falls = True
         self.error = None
         self.phase = 0
         self._events = sorted(events, key=lambda e: e[0])
@@ -208,6 +210,8 @@ class SimulationLoop:
                 self.clock_ns = self.clock.at(self.sim.steps)
                 q = self.sim.q
                 roll = float(q[ROLL])
+                if not self.detect_falls:
+                    continue
                 if abs(roll) > self.fall_angle:
                     self._fell(roll, 'roll')
                 elif abs(q[STEER]) > self.steer_limit:
@@ -217,6 +221,8 @@ class SimulationLoop:
     def _steps_near_steer_limit(self, n):
         """Steps (1..n) that cannot carry |steer| past steer_limit unnoticed: one at a time
         within STEER_ZONE rad of it or of reaching it at three times the steer rate."""
+        if not self.detect_falls:
+            return n
         steer, rate = abs(float(self.sim.q[STEER])), abs(float(self.sim.u[STEER_RATE]))
         if steer + STEER_ZONE + 3.0 * rate * n * self.sim.dt >= self.steer_limit:
             return 1

@@ -18,7 +18,6 @@ so.
 """
 
 import bisect
-import math
 
 import numpy as np
 
@@ -72,8 +71,9 @@ def replay(run):
     sim.set_state(run.initial_q, run.initial_u)
     loop = SimulationLoop(sim, settings, clock_ns=run.initial_clock_ns, reset=False)
     recorded = any(t.endswith('/' + EVENTS_TOPIC) for t in run.topics)
-    if recorded:
-        _falls_as_recorded(loop)
+    # With events the recorded resets (and states) say where the bicycle fell; the node
+    # checks falls at its own step chunks, which replay does not repeat.
+    loop.detect_falls = not recorded
     result = {'max_state_deviation': 0.0, 'samples_compared': 0, 'commands_applied': 0,
               'duration_s': 0.0, 'resets': 0, 'pauses': 0, 'settings_changes': 0,
               'resets_restored': 0, 'events_recorded': recorded}
@@ -91,20 +91,12 @@ def replay(run):
             loop.receive(*payload)
             result['commands_applied'] += 1
         else:
-            _apply(loop, payload, result, recorded)
+            _apply(loop, payload, result)
     result['duration_s'] = s_from_ns(loop.clock_ns - run.initial_clock_ns)
     return result
 
 
-def _falls_as_recorded(loop):
-    """Turn the loop's fall detection off: the recorded resets (and states) say where the
-    bicycle fell; the node checks at its own step chunks, which replay does not repeat."""
-    loop.fall_angle = math.inf
-    if hasattr(loop, 'steer_limit'):
-        loop.steer_limit = math.inf
-
-
-def _apply(loop, event, result, detect_falls_off):
+def _apply(loop, event, result):
     """Apply one recorded event to the loop; count it in result."""
     if event.kind == 'reset':
         loop.reset()
@@ -122,6 +114,4 @@ def _apply(loop, event, result, detect_falls_off):
         changes = {k: v for k, v in (event.info.get('settings') or {}).items()
                    if k in loop.settings}
         loop.configure(changes)
-        if detect_falls_off:
-            _falls_as_recorded(loop)
         result['settings_changes'] += 1
