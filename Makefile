@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV ?= .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.bicycle_sim-installed
+JS_STAMP := test/js/node_modules/.installed
 DURATION ?= 10
 SPEED ?= 4.6
 CONTROLLER ?= 0
@@ -30,8 +31,17 @@ run: setup
 	$(VENV)/bin/bicycle_sim demo --duration $(DURATION) --speed $(SPEED) \
 		$(if $(filter 1,$(CONTROLLER)),--controller)
 
+# The npm packages of test/test_foxglove_decode.py (the Foxglove app's MCAP and ROS 2 decoders,
+# pinned in test/js/package-lock.json).  Without npm that test skips.
+$(JS_STAMP): test/js/package.json test/js/package-lock.json
+	@if command -v npm >/dev/null 2>&1; then \
+		cd test/js && npm ci --no-audit --no-fund && touch node_modules/.installed; \
+	else \
+		echo 'npm not found: not installing test/js (test/test_foxglove_decode.py skips)'; \
+	fi
+
 # The whole suite; pytest's exit code 5 (no test selected) is not a failure.
-test: setup
+test: setup $(JS_STAMP)
 	$(PY) -m pytest -q test; rc=$$?; if [ $$rc -eq 5 ]; then rc=0; fi; exit $$rc
 
 bench: setup

@@ -27,7 +27,10 @@
     on_fall: stop                  # stop | reset
     publish_clock: false           # publish /clock (read-only)
     frame_id: odom                 # (read-only)
-    base_frame_id: base_link       # (read-only)
+    base_frame_id: base_link       # (read-only) the rear frame at the rear wheel centre
+    frame_prefix: ''               # prefix of every frame id, e.g. 'bike1/' (read-only)
+    foxglove_port: 0               # Foxglove WebSocket server port; 0 = off (read-only)
+    foxglove_address: 127.0.0.1    # address it listens on (read-only)
     record: ''                     # MCAP file (*.mcap) or directory for <timestamp>.mcap; '' = off (read-only)
     duration: 0.0                  # stop after this many wall-clock seconds; 0 = run forever (read-only)
     start_paused: false            # start paused until the pause service resumes it (read-only)

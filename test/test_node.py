@@ -254,7 +254,8 @@ def test_pose_advances_at_the_initial_speed_as_the_core_predicts(bike, core, res
         q, _ = pred[k]
         assert m.pose.position.x == pytest.approx(q[0], abs=1e-9)
         assert m.pose.position.y == pytest.approx(q[1], abs=1e-9)
-        assert m.pose.position.z == pytest.approx(0.0, abs=1e-9)
+        # base_link is the rear wheel centre: rr above the contact point while upright.
+        assert m.pose.position.z == pytest.approx(core.parameters['rr'], abs=1e-9)
         o = m.pose.orientation
         assert (o.x, o.y, o.z, o.w) == pytest.approx((0.0, 0.0, math.sin(0.15),
                                                       math.cos(0.15)), abs=1e-9)

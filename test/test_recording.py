@@ -18,12 +18,12 @@ def test_message_definition_has_every_nested_type_in_rosbag2_layout():
     blocks = text.split('=' * 80 + '\n')
     assert blocks[0].rstrip().endswith('geometry_msgs/TwistWithCovariance twist')
     names = [b.splitlines()[0] for b in blocks[1:]]
-    assert sorted(names) == sorted(f'MSG: {t}' for t in (
-        'std_msgs/msg/Header', 'builtin_interfaces/msg/Time',
-        'geometry_msgs/msg/PoseWithCovariance', 'geometry_msgs/msg/Pose',
-        'geometry_msgs/msg/Point', 'geometry_msgs/msg/Quaternion',
-        'geometry_msgs/msg/TwistWithCovariance', 'geometry_msgs/msg/Twist',
-        'geometry_msgs/msg/Vector3'))
+    # rosbag2's order (depth first, sorted) and names (as the fields spell them)
+    assert names == [f'MSG: {t}' for t in (
+        'geometry_msgs/PoseWithCovariance', 'geometry_msgs/Pose',
+        'geometry_msgs/Point', 'geometry_msgs/Quaternion',
+        'geometry_msgs/TwistWithCovariance', 'geometry_msgs/Twist',
+        'geometry_msgs/Vector3', 'std_msgs/Header', 'builtin_interfaces/Time')]
     # An independent parser (rosbags) accepts every block and finds the same fields.
     from rosbags.typesys import get_types_from_msg
     types = get_types_from_msg(blocks[0], 'nav_msgs/msg/Odometry')
@@ -33,10 +33,11 @@ def test_message_definition_has_every_nested_type_in_rosbag2_layout():
 
 def test_marker_array_definition_resolves_relative_names():
     text = recording.message_definition('visualization_msgs/msg/MarkerArray')
-    assert 'MSG: visualization_msgs/msg/Marker' in text
-    assert 'MSG: geometry_msgs/msg/Pose' in text and 'MSG: std_msgs/msg/ColorRGBA' in text
+    assert 'MSG: visualization_msgs/Marker\n' in text
+    assert 'MSG: visualization_msgs/MeshFile\n' in text   # 'MeshFile mesh_file' in Marker
+    assert 'MSG: geometry_msgs/Pose\n' in text and 'MSG: std_msgs/ColorRGBA\n' in text
     # constants (e.g. ARROW=0) are not mistaken for field types
-    assert 'MSG: visualization_msgs/msg/ARROW' not in text
+    assert 'ARROW\n' not in text
 
 
 def test_unknown_type_is_a_clear_error():

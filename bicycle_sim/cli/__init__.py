@@ -1,4 +1,4 @@
-"""The ``bicycle_sim`` command: generate, simulate, analyze, replay, play, eig, demo.
+"""The ``bicycle_sim`` command: generate, simulate, analyze, replay, play, eig, urdf, demo.
 
 One module per verb (as ros2cli does); each only parses arguments and delegates to plain
 functions that tests call directly.  ``play`` and ``demo`` parse their own arguments (they
@@ -12,7 +12,7 @@ from bicycle_sim.cli.common import finite_float, positive_float, run_verb  # noq
 from bicycle_sim.cli.simulate import format_summary, simulate_summary  # noqa: F401
 
 #: Verbs with an argparse subparser in their module: add_parser(subparsers), run(args).
-VERBS = ('generate', 'simulate', 'analyze', 'replay', 'eig')
+VERBS = ('generate', 'simulate', 'analyze', 'replay', 'eig', 'urdf')
 #: Verbs with their own argument parsers (they start ROS): verb -> help.
 DELEGATED = {
     'play': 'republish a recording on its topics (needs rclpy)',

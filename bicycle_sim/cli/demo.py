@@ -74,6 +74,18 @@ def _start_when_controlled(node_process):
         rclpy.try_shutdown(context=context)
 
 
+def _port(text):
+    """argparse type of a TCP port (0 = off)."""
+    low, high = SPECS['foxglove_port'].range
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or not low <= value <= high:
+        raise argparse.ArgumentTypeError(f'must be an integer in [{low}, {high}], got {text!r}')
+    return value
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='bicycle_sim demo', description=__doc__.splitlines()[0])
     parser.add_argument('--duration', type=bounded_float(*SPECS['duration'].range, ' s'),
@@ -84,6 +96,9 @@ def main(argv=None):
                         help='initial speed, and the controller target [m/s] (4.6)')
     parser.add_argument('--controller', action='store_true', help='run balance_controller')
     parser.add_argument('--record-dir', default='runs', help='where the recording goes (runs)')
+    parser.add_argument('--foxglove-port', type=_port, default=0, metavar='PORT',
+                        help='serve the run live to the Foxglove app on ws://127.0.0.1:PORT '
+                        '(0: off) (0)')
     args = parser.parse_args(argv)
     record_dir = pathlib.Path(args.record_dir)
     try:
@@ -103,7 +118,8 @@ def main(argv=None):
             '-p', f'record:={path}', '-p', f'initial_speed:={float(args.speed)!r}',
             # With the controller the demo itself ends the ride, --duration after resuming.
             '-p', f'duration:={0.0 if args.controller else float(args.duration)!r}',
-            '-p', f'start_paused:={"true" if args.controller else "false"}'])
+            '-p', f'start_paused:={"true" if args.controller else "false"}',
+            '-p', f'foxglove_port:={args.foxglove_port}'])
         procs.append(node)
         try:
             if args.controller and not _start_when_controlled(node):

@@ -73,10 +73,18 @@ SETTINGS = (
                 'reset) or "reset" (back to the initial conditions at once).'),
     SettingSpec('publish_clock', False, 'Publish the simulation time on /clock '
                 '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
-    SettingSpec('frame_id', 'odom', 'Fixed frame of pose, odom and markers.',
+    SettingSpec('frame_id', 'odom', 'Fixed frame of pose, odom, markers and /tf.',
                 read_only=True),
-    SettingSpec('base_frame_id', 'base_link', 'Child frame of odom (the rear frame at the '
-                'rear contact point).', read_only=True),
+    SettingSpec('base_frame_id', 'base_link', 'Child frame of odom: the rear frame at the '
+                'rear wheel centre (the root link of robot_description).', read_only=True),
+    SettingSpec('frame_prefix', '', 'Prefix of every frame id published (e.g. "bike1/"), so '
+                'bicycles in separate namespaces have separate TF trees; the URDF keeps '
+                'unprefixed link names, as robot_state_publisher does.', read_only=True),
+    SettingSpec('foxglove_port', 0, 'TCP port of a Foxglove WebSocket server serving the '
+                'topics live (the Foxglove app: Open connection, ws://ADDRESS:PORT); 0 = off.',
+                (0, 65535), read_only=True),
+    SettingSpec('foxglove_address', '127.0.0.1', 'Address the Foxglove WebSocket server '
+                'listens on (0.0.0.0: every interface).', read_only=True),
     SettingSpec('record', '', 'Record the run: a path ending in .mcap, or a directory in which '
                 '<YYYYmmdd-HHMMSS>.mcap is created; empty = no recording.', read_only=True),
     SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
@@ -138,6 +146,16 @@ def check_initial_conditions(settings, pairs=FALL_LIMITS):
                              f'(|{initial}| must be below {limit}, or the bicycle falls at once)')
 
 
+def check_frame(name, value, empty):
+    """Raise ValueError unless value is a tf2 frame id (or prefix): no '/' first, no space."""
+    value = str(value)
+    if not value and not empty:
+        raise ValueError(f'{name} must not be empty')
+    if value.startswith('/') or any(c.isspace() for c in value):
+        raise ValueError(f'{name} must be a frame id without a leading "/" or white space '
+                         f'(tf2 rejects those), got {value!r}')
+
+
 def check(settings):
     """Check a complete settings dict for what the declared ranges cannot express.
 
@@ -146,8 +164,8 @@ def check(settings):
     ratio = publish_ratio(int(settings['rate_hz']), settings['publish_rate_hz'])
     check_on_fall(settings['on_fall'])
     for name in ('frame_id', 'base_frame_id'):
-        if not str(settings[name]).strip():
-            raise ValueError(f'{name} must not be empty')
+        check_frame(name, settings[name], empty=False)
+    check_frame('frame_prefix', settings['frame_prefix'], empty=True)
     check_initial_conditions(settings)
     return ratio
 

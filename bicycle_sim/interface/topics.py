@@ -3,7 +3,8 @@
 The node creates its publishers and subscriptions from :data:`TOPICS`; the recorder, the
 headless run, ``play`` and the run reader take names, types and QoS from here too, so a topic
 is spelled in one place.  Names are relative (resolved in the node's namespace) except
-``/clock`` and ``/diagnostics``, which are global as ROS tools expect.  QoS are rosbag2's
+``/clock``, ``/diagnostics``, ``/tf`` and ``/tf_static``, which are global as ROS tools
+expect (two bicycles keep their TF trees apart with ``frame_prefix``).  QoS are rosbag2's
 words (``reliable``/``best_effort``, ``volatile``/``transient_local``, ``keep_last``).
 """
 
@@ -43,7 +44,9 @@ class TopicSpec(NamedTuple):
 
 
 #: The state topics, published together every ``rate_hz / publish_rate_hz`` steps, in order.
-STATE_TOPICS = ('joint_states', 'state', 'pose', 'odom', 'markers')
+STATE_TOPICS = ('joint_states', 'state', 'pose', 'odom', 'markers', '/tf')
+#: Published once at start (and recorded first): latched, so late subscribers get them.
+STATIC_TOPICS = ('robot_description', '/tf_static')
 #: The torque command topics (std_msgs/msg/Float64, N m, REP-103 signs), in the order of
 #: :data:`bicycle_sim.loop.commands.NAMES`.
 COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
@@ -63,6 +66,14 @@ TOPICS = (
               'base_link in odom with the twist in base_link'),
     TopicSpec('markers', 'visualization_msgs/msg/MarkerArray', 'published',
               'wheels, spokes, frame members and mass centres in odom'),
+    TopicSpec('/tf', 'tf2_msgs/msg/TFMessage', 'published',
+              'odom -> base_link and base_link -> rear_wheel, front_frame -> front_wheel, '
+              'base_link -> front_frame (REP-105; frames prefixed by frame_prefix)'),
+    TopicSpec('/tf_static', 'tf2_msgs/msg/TFMessage', 'published',
+              'the fixed frames of the robot description (the mass centres)',
+              qos=LATCHED_QOS),
+    TopicSpec('robot_description', 'std_msgs/msg/String', 'published',
+              'the URDF of the bicycle (bicycle_sim urdf)', qos=LATCHED_QOS),
     TopicSpec('fallen', 'std_msgs/msg/Bool', 'published',
               'true after a fall, false after a reset', qos=LATCHED_QOS),
     TopicSpec(EVENTS_TOPIC, 'std_msgs/msg/String', 'published',

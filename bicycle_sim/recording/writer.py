@@ -3,8 +3,10 @@
 Writing (:class:`McapRecorder`) follows rosbag2's MCAP storage plugin (Jazzy):
 
 * header profile ``ros2``; one schema per message type with encoding ``ros2msg`` whose data is
-  the complete message definition (the type's ``.msg`` text, then for every nested type a line
-  of 80 ``=`` and ``MSG: pkg/msg/Type`` and its text, see :func:`message_definition`);
+  the complete message definition byte for byte as rosbag2 writes it (the type's ``.msg``
+  file, then, depth first, for every nested type once: a newline, a line of 80 ``=``, the
+  line ``MSG: `` and the type as the field spells it, e.g. ``std_msgs/Header``, and its
+  ``.msg`` file, see :func:`message_definition`);
 * channels with message encoding ``cdr`` and metadata ``offered_qos_profiles`` (rosbag2's
   YAML, version 9 form) and ``topic_type_hash`` (RIHS01);
 * messages are CDR bytes as ``rclpy.serialization.serialize_message`` gives them, with log

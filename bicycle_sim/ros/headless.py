@@ -109,7 +109,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     st.check(settings)
     events = read_torques(torques, duration) if torques else []
     sim = Simulator(st.resolve_bicycle(settings['bicycle']), dt=1.0 / settings['rate_hz'])
-    messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'])
+    messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'],
+                               settings['frame_prefix'])
     loop = SimulationLoop(sim, settings, events=events)
     recorder = RunRecorder(output, sim, settings, 'simulate', 0,
                            topics.recorded(settings, headless=True), lambda name: '/' + name,
@@ -140,6 +141,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     end_ns = loop.clock.at(total)   # the clock, not the steps: on_fall=reset resets those
     shown = -1
     try:
+        for topic, msg in messages.static(0).items():
+            recorder.write_message(topic, msg, 0)
         recorder.write_message('fallen', Bool(data=False), 0)
         record_state()
         while loop.clock_ns < end_ns and loop.running and not recorder.failed:

@@ -3,24 +3,28 @@
 Shared by the node (which publishes them) and ``bicycle_sim simulate --output`` (which records
 them without a ROS graph), so both produce the same topics and contents.  Needs the ROS message
 packages, not an rclpy node.  Frame conversions come from
-:mod:`bicycle_sim.interface.conventions`, topic names, types and QoS from
-:mod:`bicycle_sim.interface.topics`.
+:mod:`bicycle_sim.interface.conventions`, the links, joints and URDF from
+:mod:`bicycle_sim.interface.robot`, topic names, types and QoS from
+:mod:`bicycle_sim.interface.topics`.  Every frame id carries the ``frame_prefix``.
 """
 
 import importlib
 
 from builtin_interfaces.msg import Time
-from geometry_msgs.msg import PoseStamped
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, TransformStamped
 from nav_msgs.msg import Odometry
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
-from bicycle_sim.dynamics import names
 from bicycle_sim.errors import RecordingError
 from bicycle_sim.interface import conventions as rc
-from bicycle_sim.interface.topics import STATE_TOPICS
+from bicycle_sim.interface.robot import RobotModel
+from bicycle_sim.interface.topics import STATE_TOPICS, STATIC_TOPICS
 from bicycle_sim.loop.clock import stamp_from_ns
 
 
@@ -47,6 +51,24 @@ def qos_profile(qos):
                       history=HistoryPolicy[qos.history.upper()])
 
 
+def diagnostic_array(name, hardware_id, values, clock_ns, recording_error=None):
+    """The /diagnostics message of the loop statistics ``values`` (key -> value).
+
+    Level ERROR when the integration diverged or the recording failed, WARN when fallen.
+    """
+    status = DiagnosticStatus(name=name, hardware_id=hardware_id)
+    level, message = {'diverged': (DiagnosticStatus.ERROR, 'integration failed'),
+                      'fallen': (DiagnosticStatus.WARN, 'fallen')}.get(
+        values['state'], (DiagnosticStatus.OK, values['state']))
+    if recording_error is not None:
+        level, message = DiagnosticStatus.ERROR, f'recording failed: {recording_error}'
+    status.level, status.message = level, message
+    status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
+    msg = DiagnosticArray(status=[status])
+    msg.header.stamp = stamp(clock_ns)
+    return msg
+
+
 class Snapshot:
     """What the messages need from the simulator at one instant."""
 
@@ -61,17 +83,26 @@ class Snapshot:
 class BicycleMessages:
     """Pre-built messages (structure fixed at construction), filled by :meth:`update`."""
 
-    def __init__(self, sim, frame_id='odom', base_frame_id='base_link'):
+    def __init__(self, sim, frame_id='odom', base_frame_id='base_link', frame_prefix=''):
         """``sim`` must be upright and steered straight: its pitch is the base_link offset."""
         p = sim.parameters
-        self.nominal_pitch = float(sim.q[names.PITCH])
+        self.robot = RobotModel.of(sim, base_frame_id)
+        frame_id = frame_prefix + frame_id
         self._d2 = p['d2']
         self.joints = JointState(name=list(rc.JOINT_NAMES))
         self.state = JointState(name=list(rc.STATE_NAMES))
         self.pose = PoseStamped()
         self.pose.header.frame_id = frame_id
-        self.odom = Odometry(child_frame_id=base_frame_id)
+        self.odom = Odometry(child_frame_id=frame_prefix + base_frame_id)
         self.odom.header.frame_id = frame_id
+        self.tf = TFMessage(transforms=[
+            _transform(frame_id, frame_prefix + base_frame_id)] + [
+            _transform(frame_prefix + parent, frame_prefix + child)
+            for parent, child, _, _ in self.robot.joint_transforms([0.0] * 3)])
+        self.tf_static = TFMessage(transforms=[
+            _transform(frame_prefix + parent, frame_prefix + child, translation, quaternion)
+            for parent, child, translation, quaternion in self.robot.static_transforms()])
+        self.robot_description = String(data=self.robot.urdf())
         self.markers = MarkerArray()
         rr, rf = p['rr'], p['rf']
         width = 0.04
@@ -98,6 +129,13 @@ class BicycleMessages:
             self.markers.markers.append(m)
         self.clock = Clock()
 
+    def static(self, clock_ns):
+        """The latched messages ({topic: message}: robot_description, /tf_static) at clock_ns."""
+        t = stamp(clock_ns)
+        for transform in self.tf_static.transforms:
+            transform.header.stamp = t
+        return dict(zip(STATIC_TOPICS, (self.robot_description, self.tf_static)))
+
     def update(self, snap):
         """Fill the messages from a :class:`Snapshot`; return {relative topic: message}."""
         q, u, torques, points, bodies = snap.q, snap.u, snap.torques, snap.points, snap.bodies
@@ -117,21 +155,20 @@ class BicycleMessages:
         state.effort = rc.state_efforts(torques['roll_torque'], torques['rear_wheel_torque'],
                                         torques['steer_torque']).tolist()
 
-        position = rc.position_to_ros(points['rear_contact'])
-        rotation = rc.base_rotation(bodies['rear_frame'][1], self.nominal_pitch)
-        quaternion = rc.quaternion_from_rotation(rotation)
+        position, quaternion = self.robot.base_pose(points, bodies)
         self.pose.header.stamp = t
         _set_pose(self.pose.pose, position, quaternion)
         odom = self.odom
         odom.header.stamp = t
         _set_pose(odom.pose.pose, position, quaternion)
-        velocity = rc.position_to_ros([u[0], u[1], 0.0])
-        omega = rc.position_to_ros(rc.rear_frame_angular_velocity(
-            q[names.YAW], q[names.ROLL], u[names.YAW_RATE], u[names.ROLL_RATE],
-            u[names.PITCH_RATE]))
-        linear, angular = rc.base_twist(rotation, velocity, omega)
+        linear, angular = self.robot.base_velocity(q, u)
         _set_vector(odom.twist.twist.linear, linear)
         _set_vector(odom.twist.twist.angular, angular)
+        transforms = self.tf.transforms
+        _set_transform(transforms[0], t, position, quaternion)
+        for transform, (_, _, translation, rotation) in zip(
+                transforms[1:], self.robot.joint_transforms(joints.position)):
+            _set_transform(transform, t, translation, rotation)
 
         markers = self.markers.markers
         for marker in markers:
@@ -156,7 +193,21 @@ class BicycleMessages:
         for index, body in enumerate(('rear_frame', 'front_frame', 'rear_wheel', 'front_wheel')):
             _set_pose(markers[7 + index].pose, rc.position_to_ros(bodies[body][0]), None)
         self.clock.clock = t
-        return dict(zip(STATE_TOPICS, (joints, state, self.pose, odom, self.markers)))
+        return dict(zip(STATE_TOPICS, (joints, state, self.pose, odom, self.markers, self.tf)))
+
+
+def _transform(parent, child, translation=(0.0, 0.0, 0.0), quaternion=(0.0, 0.0, 0.0, 1.0)):
+    transform = TransformStamped(child_frame_id=child)
+    transform.header.frame_id = parent
+    _set_transform(transform, transform.header.stamp, translation, quaternion)
+    return transform
+
+
+def _set_transform(transform, t, translation, quaternion):
+    transform.header.stamp = t
+    _set_vector(transform.transform.translation, translation)
+    r = transform.transform.rotation
+    r.x, r.y, r.z, r.w = map(float, quaternion)
 
 
 def _set_pose(pose, position, quaternion):

@@ -5,7 +5,8 @@ simulator, commands, clock, pause, falls); frame conversions come from
 :mod:`bicycle_sim.interface.conventions` (its docstring has the sign table), the topics from
 :mod:`bicycle_sim.interface.topics`, the fixed-rate scheduling from
 :mod:`bicycle_sim.loop.realtime`.  All names are relative, so a namespace holds one bicycle
-(``/clock`` and ``/diagnostics`` excepted).
+(``/clock``, ``/diagnostics``, ``/tf`` and ``/tf_static`` excepted: ``frame_prefix`` keeps the
+TF trees of several bicycles apart).
 
 Subscriptions (``std_msgs/msg/Float64``, N m, REP-103 signs)
     ``steer_torque``       about the steer axis pointing up: positive steers left.
@@ -23,9 +24,14 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
         front_wheel_joint: position [rad], velocity [rad/s], effort [N m] = the torque applied
         during the last step (front wheel: 0).
     ``pose`` (geometry_msgs/PoseStamped), ``odom`` (nav_msgs/Odometry)  ``base_link``: the rear
-        frame at the rear contact point in ``odom``, the identity orientation when upright and
+        frame at the rear wheel centre in ``odom``, the identity orientation when upright and
         steered straight; the odometry twist is in ``base_link`` (linear velocity of the rear
-        contact point, angular velocity of the rear frame).
+        wheel centre, angular velocity of the rear frame).
+    ``/tf`` (tf2_msgs/TFMessage)  ``odom -> base_link`` (equal to ``pose``) and the moving
+        links of :mod:`bicycle_sim.interface.robot`: ``base_link -> rear_wheel``,
+        ``base_link -> front_frame``, ``front_frame -> front_wheel``.
+    ``/tf_static`` (transient local), ``robot_description`` (std_msgs/String, transient local)
+        published once at start: the fixed frames (the mass centres) and the URDF.
     ``state`` (sensor_msgs/JointState)  the eight coordinates by name (x, y, yaw, roll, pitch,
         rear_wheel, steer, front_wheel) as position [m or rad] and their rates as velocity
         [m/s or rad/s], with the ROS signs of ros_conventions.STATE_SIGNS; effort [N m] the
@@ -41,6 +47,9 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
     ``events`` (std_msgs/String)  a JSON object for each reset, pause, resume and live
         parameter change (recorded: analysis and replay go through them).
     ``/clock`` (rosgraph_msgs/Clock)  when ``publish_clock`` is true.
+    Every frame id is prefixed by ``frame_prefix``.  With ``foxglove_port`` the same topics
+    (and the torque commands, with the same guards) are served on a Foxglove WebSocket server
+    (:mod:`bicycle_sim.ros.foxglove`).
     ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz wall clock)  the loop statistics:
         sim_time, wall_time, real_time_factor (target and measured), steps, missed_deadlines,
         resynchronisations, dropped_steps, lateness_p50/p99/max/mean_us, lag_us (how far the
@@ -66,7 +75,6 @@ import sys
 import threading
 import time
 
-from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 import rclpy
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
@@ -81,9 +89,9 @@ from bicycle_sim.interface.settings import SETTINGS
 from bicycle_sim.loop.clock import s_from_ns
 from bicycle_sim.loop.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
 from bicycle_sim.loop.simulation import SimulationLoop
-from bicycle_sim.ros.messages import (BicycleMessages, message_class, qos_profile, Snapshot,
-                                      stamp)
-from bicycle_sim.ros.record import record_path, RunRecorder
+from bicycle_sim.ros.messages import (BicycleMessages, diagnostic_array, message_class,
+                                      qos_profile, Snapshot)
+from bicycle_sim.ros.outputs import Outputs
 from bicycle_sim.ros.runner import run, StartupError
 from bicycle_sim.ros.settings import declare_settings, validation_result
 
@@ -111,7 +119,8 @@ def make_loop(settings):
         raise StartupError(str(exc)) from None
     # Built while the bicycle is upright and straight (as the Simulator constructor leaves
     # it): its pitch is the offset that makes base_link's nominal orientation the identity.
-    messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'])
+    messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'],
+                               settings['frame_prefix'])
     loop = SimulationLoop(sim, settings, reset=False)
     try:
         loop.reset()
@@ -143,14 +152,14 @@ class BicycleSimNode(Node):
         if settings['duration'] > 0.0:
             self._duration_timer = self.create_timer(settings['duration'], self._on_duration,
                                                      clock=steady)
-        self._recorder = None
         #: ``writing PATH failed after N messages: REASON`` once the recording failed.
         self.recording_error = None
-        if settings['record']:
-            self._start_recording(settings)
+        self._start_outputs(settings)
         self._connect_loop()
         if settings['start_paused']:
             self._loop.pause(True)
+        for topic, msg in self._messages.static(self._loop.clock_ns).items():
+            self._out.send(topic, msg, self._loop.clock_ns)
         self._publish_fallen()
 
         self._stop = threading.Event()
@@ -168,12 +177,10 @@ class BicycleSimNode(Node):
 
     def _create_interfaces(self, settings):
         """Publishers and subscriptions from the topic table; the services."""
-        self._topic_publishers = {}
-        for spec in topics.enabled(settings):
-            if spec.direction == 'published':
-                self._topic_publishers[spec.name] = self.create_publisher(
-                    message_class(spec.type), spec.name, qos_profile(spec.qos))
-            else:
+        specs = topics.enabled(settings)
+        self._out = Outputs(self, specs)
+        for spec in specs:
+            if spec.direction == 'subscribed':
                 self.create_subscription(
                     message_class(spec.type), spec.name,
                     lambda msg, name=spec.name: self._on_command(name, msg),
@@ -183,21 +190,25 @@ class BicycleSimNode(Node):
         self.add_on_set_parameters_callback(self._validate_settings)
         self.add_post_set_parameters_callback(self._apply_settings)
 
-    def _start_recording(self, settings):
-        try:
-            path = record_path(settings['record'])
-            self._recorder = RunRecorder(path, self._loop.sim, settings, 'node',
-                                         self._loop.clock_ns, topics.recorded(settings),
-                                         self.resolve_topic_name,
-                                         on_error=self._on_record_error)
-        except (ValueError, RecordingError) as exc:
-            raise StartupError(f'record: {exc}' if isinstance(exc, RecordingError)
-                               else str(exc)) from None
-        self.get_logger().info(f'recording to {path}')
+    def _start_outputs(self, settings):
+        """The recording and the Foxglove view, when the settings ask for them."""
+        if settings['record']:
+            path = self._out.start_recording(settings['record'], self._loop.sim, settings,
+                                             self._loop.clock_ns, topics.recorded(settings),
+                                             self._on_record_error)
+            self.get_logger().info(f'recording to {path}')
+        if settings['foxglove_port']:
+            port = self._out.start_view(
+                settings['foxglove_port'], settings['foxglove_address'], self._receive,
+                {'robot_description': self._messages.robot_description.data},
+                lambda text: self.get_logger().warn(text, throttle_duration_sec=_THROTTLE))
+            self.get_logger().info(f'Foxglove WebSocket server on ws://'
+                                   f'{settings["foxglove_address"]}:{port}')
 
     def _on_record_error(self, exc):
         """Writing the recording failed (once): log, diagnostics ERROR, exit status 1."""
-        self.recording_error = self._recorder.error_text() if self._recorder else str(exc)
+        recorder = self._out.recorder
+        self.recording_error = recorder.error_text() if recorder else str(exc)
         self.get_logger().error(f'{self.recording_error}; the simulation goes on unrecorded')
 
     def _connect_loop(self):
@@ -225,11 +236,11 @@ class BicycleSimNode(Node):
             self._thread.join(timeout=2.0)
             summary = 'loop statistics: ' + ', '.join(
                 f'{key}={value}' for key, value in self.statistics().items())
-        recorder, self._recorder = getattr(self, '_recorder', None), None
         failed = None
         try:
+            out = getattr(self, '_out', None)
+            recorder = out.close() if out is not None else None
             if recorder is not None:
-                recorder.close()
                 summary = (summary or '') + f'; recording closed: {recorder.path}'
         except RecordingError as exc:   # logged as one line; main() exits with status 1
             failed = self.recording_error = f'recording failed: {exc} (those are readable)'
@@ -306,36 +317,27 @@ class BicycleSimNode(Node):
         Recorded under the loop's lock, as events and commands are: the file has them in the
         order they happened (a reset at a frozen clock is after the states before it).
         """
+        out = self._out
         with self._loop.lock:
             snap = Snapshot(self._loop.sim, self._loop.clock_ns)
-            out = list(self._messages.update(snap).items())
-            if '/clock' in self._topic_publishers:
-                out.append(('/clock', self._messages.clock))
-            if self._recorder is not None:
-                out = [(t, self._recorder.write_message(t, m, snap.clock_ns)) for t, m in out]
-        for topic, msg in out:
-            self._topic_publishers[topic].publish(msg)
-
-    def _send(self, topic, msg, clock_ns):
-        """Publish msg; when recording, serialise it once and publish and record the bytes."""
-        if self._recorder is None:
-            self._topic_publishers[topic].publish(msg)
-        else:
-            data = self._recorder.write_message(topic, msg, clock_ns)
-            self._topic_publishers[topic].publish(data)
+            messages = list(self._messages.update(snap).items())
+            if '/clock' in out:
+                messages.append(('/clock', self._messages.clock))
+            messages = [(t, out.prepare(t, m, snap.clock_ns)) for t, m in messages]
+        for topic, payload in messages:
+            out.deliver(topic, payload, snap.clock_ns)
 
     def _send_event(self, kind, info):
         """Publish (and record) a loop event as JSON on ``events`` (under the loop's lock)."""
-        self._send(topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})),
-                   info['clock_ns'])
+        self._out.send(topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})),
+                       info['clock_ns'])
 
     def _record_command(self, name, value, clock_ns):
         """Add a command to the recording (if any), as received, at the clock it took effect."""
-        if self._recorder is not None:
-            self._recorder.write_message(name, Float64(data=value), clock_ns)
+        self._out.record(name, Float64(data=value), clock_ns)
 
     def _publish_fallen(self):
-        self._send('fallen', Bool(data=self._loop.fallen), self._loop.clock_ns)
+        self._out.send('fallen', Bool(data=self._loop.fallen), self._loop.clock_ns)
 
     def statistics(self):
         """Loop statistics (the diagnostics values) as a dict."""
@@ -370,24 +372,20 @@ class BicycleSimNode(Node):
         wall = max(now - last_wall, 1e-9)
         values['real_time_factor'] = f'{s_from_ns(clock_ns - last_clock) / wall:.4f}'
         values['cpu_percent'] = f'{100.0 * (cpu - last_cpu) / wall:.1f}'
-        status = DiagnosticStatus(name=f'{self.get_name()}: simulation loop',
-                                  hardware_id=self.get_fully_qualified_name())
-        level, message = {'diverged': (DiagnosticStatus.ERROR, 'integration failed'),
-                          'fallen': (DiagnosticStatus.WARN, 'fallen')}.get(
-            values['state'], (DiagnosticStatus.OK, values['state']))
-        if self.recording_error is not None:
-            level, message = DiagnosticStatus.ERROR, f'recording failed: {self.recording_error}'
-        status.level, status.message = level, message
-        status.values = [KeyValue(key=key, value=str(value)) for key, value in values.items()]
-        msg = DiagnosticArray(status=[status])
-        msg.header.stamp = stamp(clock_ns)
-        self._send('/diagnostics', msg, clock_ns)
+        msg = diagnostic_array(f'{self.get_name()}: simulation loop',
+                               self.get_fully_qualified_name(), values, clock_ns,
+                               self.recording_error)
+        self._out.send('/diagnostics', msg, clock_ns)
 
     # --------------------------------------------------------------------------------------
     # callbacks (executor thread)
 
     def _on_command(self, name, msg):
-        warning = self._loop.receive(name, msg.data)
+        self._receive(name, msg.data)
+
+    def _receive(self, name, value):
+        """A torque command from a subscription or the Foxglove view (any thread)."""
+        warning = self._loop.receive(name, value)
         # One call site per kind: rclpy throttles per call site.
         if warning is None:
             return
