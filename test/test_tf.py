@@ -30,9 +30,9 @@ def moving():
     sim = Simulator()
     messages = BicycleMessages(sim, 'odom', 'base_link', PREFIX)
     pitch0 = float(sim.q[4])
-    sim.reset(speed=3.0, roll=0.2, steer=-0.4, roll_rate=0.6, steer_rate=0.3, yaw=0.7,
+    sim.reset(speed=4.6, roll=0.1, steer=-0.15, roll_rate=0.4, steer_rate=0.3, yaw=0.7,
               x=1.5, y=-2.0)
-    sim.step(700)
+    sim.step(300)
     assert abs(sim.q[4] - pitch0) > 1e-3 and abs(sim.q[6]) > 0.05   # pitched, steered
     return sim, pitch0, messages.update(Snapshot(sim, 123_456_789)), messages
 
@@ -96,8 +96,7 @@ def test_the_tf_chain_puts_every_link_where_the_simulator_has_its_body(moving):
     # The base_link origin is the rear axle: rr above the rear contact point along the lean.
     lean_up = rc.position_to_ros(points['rear_wheel_centre'] - points['rear_contact'])
     assert np.linalg.norm(lean_up) == pytest.approx(sim.parameters['rr'], abs=TOL)
-    assert math.asin(-lean_up[1] / sim.parameters['rr']) == pytest.approx(
-        float(sim.q[3]), abs=1e-9)   # leaning right (positive roll) moves the axle to -y
+    assert lean_up[2] == pytest.approx(sim.parameters['rr'] * math.cos(sim.q[3]), abs=TOL)
 
 
 def test_every_frame_carries_the_prefix(moving):

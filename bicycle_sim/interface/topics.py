@@ -90,6 +90,11 @@ TOPICS = (
 BY_NAME = {spec.name: spec for spec in TOPICS}
 
 
+def absolute(name, namespace=''):
+    """The resolved name of a table topic in ``namespace`` ('' or '/ns'): global names stay."""
+    return name if name.startswith('/') else f'{namespace}/{name}'
+
+
 def topic(name):
     """The :class:`TopicSpec` of a topic name as in :data:`TOPICS`."""
     try:

@@ -113,7 +113,7 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
                                settings['frame_prefix'])
     loop = SimulationLoop(sim, settings, events=events)
     recorder = RunRecorder(output, sim, settings, 'simulate', 0,
-                           topics.recorded(settings, headless=True), lambda name: '/' + name,
+                           topics.recorded(settings, headless=True), topics.absolute,
                            flush_every_ns=ns_from_s(FLUSH_PERIOD))
 
     recorded_at = [None]

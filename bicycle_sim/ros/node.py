@@ -200,7 +200,7 @@ class BicycleSimNode(Node):
         if settings['foxglove_port']:
             port = self._out.start_view(
                 settings['foxglove_port'], settings['foxglove_address'], self._receive,
-                {'robot_description': self._messages.robot_description.data},
+                dict(settings, robot_description=self._messages.robot_description.data),
                 lambda text: self.get_logger().warn(text, throttle_duration_sec=_THROTTLE))
             self.get_logger().info(f'Foxglove WebSocket server on ws://'
                                    f'{settings["foxglove_address"]}:{port}')
@@ -326,6 +326,7 @@ class BicycleSimNode(Node):
             messages = [(t, out.prepare(t, m, snap.clock_ns)) for t, m in messages]
         for topic, payload in messages:
             out.deliver(topic, payload, snap.clock_ns)
+        out.broadcast_time(snap.clock_ns)
 
     def _send_event(self, kind, info):
         """Publish (and record) a loop event as JSON on ``events`` (under the loop's lock)."""
@@ -425,6 +426,8 @@ class BicycleSimNode(Node):
         changes = {p.name: p.value for p in parameters if p.name in st.SPECS}
         with self._loop.lock:
             self._loop.configure(changes)
+        if self._out.view is not None:
+            self._out.view.set_parameters(changes)
         if 'real_time_factor' in changes:
             self._pending_rtf = float(changes['real_time_factor'])
 

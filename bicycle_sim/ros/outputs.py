@@ -84,6 +84,11 @@ class Outputs:
                 payload = serialize_message(payload)
             self.view.publish(self.names[topic], payload, clock_ns)
 
+    def broadcast_time(self, clock_ns):
+        """Tell the Foxglove view's clients the simulation time (their timeline follows it)."""
+        if self.view is not None:
+            self.view.broadcast_time(clock_ns)
+
     def send(self, topic, msg, clock_ns):
         """Record, publish and serve msg."""
         self.deliver(topic, self.prepare(topic, msg, clock_ns), clock_ns)

@@ -13,7 +13,7 @@ import threading
 import time
 
 from bicycle_sim import recording
-from bicycle_sim.interface.topics import DEFAULT_QOS, TOPICS
+from bicycle_sim.interface.topics import absolute, DEFAULT_QOS, TOPICS
 from bicycle_sim.loop.clock import s_from_ns
 
 CLOCK_PERIOD_NS = 10_000_000
@@ -24,7 +24,7 @@ MIN_LOOP_PERIOD = s_from_ns(CLOCK_PERIOD_NS)
 def table_qos(topic):
     """The topic table's QoS of a recorded topic (any namespace), else the default."""
     for spec in TOPICS:
-        name = spec.name if spec.name.startswith('/') else '/' + spec.name
+        name = absolute(spec.name)
         if topic == name or topic.endswith(name) and not spec.name.startswith('/'):
             return spec.qos
     return DEFAULT_QOS

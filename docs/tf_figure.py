@@ -1,0 +1,138 @@
+"""Draw what a TF + robot-description viewer shows of a recording (the README's figure).
+
+``python docs/tf_figure.py RUN.mcap OUT.png [--times 0,1,2,...]``: composes the recorded /tf
+and /tf_static transforms (nothing from the simulator) into each link's pose in the fixed
+frame and draws the links' URDF visuals (read from the recorded ``robot_description`` with
+yourdfpy, an independent URDF library) at the given times, with the ``base_link`` axes and the
+path of the rear axle: the picture RViz's RobotModel and TF displays or Foxglove's 3D panel
+draw from the same bag.
+"""
+
+import argparse
+import io
+import sys
+
+import matplotlib
+matplotlib.use('Agg')
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import yourdfpy  # noqa: E402
+
+from bicycle_sim.interface import conventions as rc  # noqa: E402
+from bicycle_sim.recording import read_mcap  # noqa: E402
+
+
+def _matrix(transform):
+    t, r = transform.transform.translation, transform.transform.rotation
+    T = np.eye(4)
+    T[:3, :3] = rc.rotation_from_quaternion([r.x, r.y, r.z, r.w])
+    T[:3, 3] = [t.x, t.y, t.z]
+    return T
+
+
+def _poses(tree, root):
+    """{frame: 4x4 pose in root} of a {child: (parent, 4x4)} tree."""
+    poses = {root: np.eye(4)}
+
+    def pose(frame):
+        if frame not in poses:
+            parent, local = tree[frame]
+            poses[frame] = pose(parent) @ local
+        return poses[frame]
+    for frame in tree:
+        pose(frame)
+    return poses
+
+
+def _visual_lines(robot):
+    """{link: [(N, 3) polyline in the link frame]}: cylinders as rims, spheres as rings."""
+    lines = {}
+    circle = np.linspace(0.0, 2.0 * np.pi, 61)
+    for name, link in robot.link_map.items():
+        for visual in link.visuals:
+            origin = visual.origin if visual.origin is not None else np.eye(4)
+            geometry = visual.geometry
+            if geometry.cylinder is not None:
+                r, length = geometry.cylinder.radius, geometry.cylinder.length
+                if r > 0.1:   # a wheel: its rim
+                    pts = np.stack([r * np.cos(circle), r * np.sin(circle),
+                                    np.zeros_like(circle)], 1)
+                else:         # a tube: its axis
+                    pts = np.array([[0.0, 0.0, -length / 2], [0.0, 0.0, length / 2]])
+            elif geometry.box is not None:
+                pts = np.array([[-geometry.box.size[0] / 2, 0.0, 0.0],
+                                [geometry.box.size[0] / 2, 0.0, 0.0]])
+            else:
+                continue
+            pts = (origin[:3, :3] @ pts.T).T + origin[:3, 3]
+            lines.setdefault(name, []).append(pts)
+    return lines
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('run')
+    parser.add_argument('output')
+    parser.add_argument('--times', default='0,1,2,3,4,5,6', help='seconds, comma separated')
+    args = parser.parse_args(argv)
+    contents = read_mcap(args.run)
+    by_topic = {}
+    for m in contents.messages:
+        by_topic.setdefault(m.topic.rsplit('/', 1)[-1] if m.topic.startswith('/tf')
+                            else m.topic, []).append(m)
+    description = next(m for t, ms in by_topic.items() if t.endswith('robot_description')
+                       for m in ms).message.data
+    robot = yourdfpy.URDF.load(io.BytesIO(description.encode()), load_meshes=False)
+    lines = _visual_lines(robot)
+    static = {tr.child_frame_id: (tr.header.frame_id, _matrix(tr))
+              for m in by_topic['tf_static'] for tr in m.message.transforms}
+    tf = by_topic['tf']
+    root = tf[0].message.transforms[0].header.frame_id
+    times = [float(t) for t in args.times.split(',')]
+    path = np.array([_matrix(m.message.transforms[0])[:3, 3] for m in tf])
+
+    fig = plt.figure(figsize=(10, 5.5))
+    ax = fig.add_subplot(projection='3d')
+    ax.plot(path[:, 0], path[:, 1], 0 * path[:, 2], color='0.6', lw=1,
+            label='rear axle path (on the ground)')
+    colours = {'rear_wheel': '0.15', 'front_wheel': '0.15', 'base_link': 'tab:red',
+               'front_frame': 'tab:blue', 'rear_frame_mass_centre': 'tab:red',
+               'front_frame_mass_centre': 'tab:blue'}
+    t0 = tf[0].log_time
+    for t in times:
+        m = min(tf, key=lambda m: abs((m.log_time - t0) * 1e-9 - t))
+        tree = dict(static)
+        tree.update({tr.child_frame_id: (tr.header.frame_id, _matrix(tr))
+                     for tr in m.message.transforms})
+        poses = _poses(tree, root)
+        for frame, pose in poses.items():
+            link = frame.split('/')[-1]
+            for pts in lines.get(link, []):
+                world = (pose[:3, :3] @ pts.T).T + pose[:3, 3]
+                ax.plot(world[:, 0], world[:, 1], world[:, 2], color=colours.get(link, 'k'),
+                        lw=1.2)
+        base = poses[tf[0].message.transforms[0].child_frame_id]
+        for axis, colour in zip(range(3), ('r', 'g', 'b')):
+            end = base[:3, 3] + 0.3 * base[:3, axis]
+            ax.plot(*zip(base[:3, 3], end), color=colour, lw=2)
+        ax.text(base[0, 3], base[1, 3], base[2, 3] + 0.9, f't = {t:g} s', fontsize=8)
+    span = np.ptp(path[:, :2], axis=0).max() / 2 + 1.0
+    centre = path[:, :2].mean(axis=0)
+    ax.set_xlim(centre[0] - span, centre[0] + span)
+    ax.set_ylim(centre[1] - span / 3, centre[1] + span / 3)
+    ax.set_zlim(0, 2 * span / 3)
+    ax.set_box_aspect((3, 1, 1))
+    ax.set_xlabel(f'x [m] ({root})')
+    ax.set_ylabel('y [m]')
+    ax.set_zlabel('z [m]')
+    ax.view_init(elev=20, azim=-60)
+    ax.set_title(f'{args.run.rsplit("/", 1)[-1]}: the URDF posed by the recorded /tf '
+                 '(base_link axes: x red, y green, z blue)', fontsize=9)
+    ax.legend(loc='upper left', fontsize=8)
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=110)
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
