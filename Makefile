@@ -10,10 +10,16 @@ CONTROLLER ?= 0
 
 .PHONY: setup run test bench generate clean
 
-$(STAMP): requirements.txt setup.py setup.cfg package.xml
+# The vendored interface packages (interfaces/) are generated into the venv where they do not
+# import (tools/build_interfaces.py; a few minutes on 2 cores the first time).
+INTERFACE_FILES := $(wildcard interfaces/*/* interfaces/*/*/*) tools/build_interfaces.py \
+	tools/interfaces_fixup.cmake
+
+$(STAMP): requirements.txt setup.py setup.cfg package.xml $(INTERFACE_FILES)
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --disable-pip-version-check -r requirements.txt
 	$(PY) -m pip install --quiet --disable-pip-version-check --no-deps --no-build-isolation -e .
+	$(PY) tools/build_interfaces.py
 	touch $(STAMP)
 
 setup: $(STAMP)

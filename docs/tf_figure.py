@@ -69,6 +69,36 @@ def _visual_lines(robot):
     return lines
 
 
+COLOURS = {'rear_wheel': '0.15', 'front_wheel': '0.15', 'base_link': 'tab:red',
+           'front_frame': 'tab:blue', 'rear_frame_mass_centre': 'tab:red',
+           'front_frame_mass_centre': 'tab:blue'}
+
+
+def _draw(ax, poses, lines, axes, length):
+    """The links' visuals at their poses; the axes of the frames in ``axes`` ('base': the
+    first child of the fixed frame)."""
+    for frame, pose in poses.items():
+        link = frame.split('/')[-1]
+        for pts in lines.get(link, []):
+            world = (pose[:3, :3] @ pts.T).T + pose[:3, 3]
+            ax.plot(world[:, 0], world[:, 1], world[:, 2], color=COLOURS.get(link, 'k'),
+                    lw=1.2)
+        if frame in axes or (axes == ('base',) and link == 'base_link'):
+            for axis, colour in zip(range(3), ('r', 'g', 'b')):
+                end = pose[:3, 3] + length * pose[:3, axis]
+                ax.plot(*zip(pose[:3, 3], end), color=colour, lw=1.5)
+
+
+def _limits(ax, points, margin):
+    """Equal scales on the three axes around points (z from the ground)."""
+    lo, hi = points.min(axis=0) - margin, points.max(axis=0) + margin
+    lo[2] = 0.0
+    span = hi - lo
+    for setter, a, b in zip((ax.set_xlim, ax.set_ylim, ax.set_zlim), lo, hi):
+        setter(a, b)
+    ax.set_box_aspect(span)
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('run')
@@ -91,13 +121,11 @@ def main(argv=None):
     times = [float(t) for t in args.times.split(',')]
     path = np.array([_matrix(m.message.transforms[0])[:3, 3] for m in tf])
 
-    fig = plt.figure(figsize=(10, 5.5))
-    ax = fig.add_subplot(projection='3d')
-    ax.plot(path[:, 0], path[:, 1], 0 * path[:, 2], color='0.6', lw=1,
-            label='rear axle path (on the ground)')
-    colours = {'rear_wheel': '0.15', 'front_wheel': '0.15', 'base_link': 'tab:red',
-               'front_frame': 'tab:blue', 'rear_frame_mass_centre': 'tab:red',
-               'front_frame_mass_centre': 'tab:blue'}
+    fig = plt.figure(figsize=(12, 5.5))
+    close = fig.add_subplot(1, 2, 1, projection='3d')
+    wide = fig.add_subplot(1, 2, 2, projection='3d')
+    wide.plot(path[:, 0], path[:, 1], 0 * path[:, 2], color='0.6', lw=1,
+              label='rear axle path (projected on the ground)')
     t0 = tf[0].log_time
     for t in times:
         m = min(tf, key=lambda m: abs((m.log_time - t0) * 1e-9 - t))
@@ -105,30 +133,26 @@ def main(argv=None):
         tree.update({tr.child_frame_id: (tr.header.frame_id, _matrix(tr))
                      for tr in m.message.transforms})
         poses = _poses(tree, root)
-        for frame, pose in poses.items():
-            link = frame.split('/')[-1]
-            for pts in lines.get(link, []):
-                world = (pose[:3, :3] @ pts.T).T + pose[:3, 3]
-                ax.plot(world[:, 0], world[:, 1], world[:, 2], color=colours.get(link, 'k'),
-                        lw=1.2)
+        _draw(wide, poses, lines, axes=('base',), length=0.5)
         base = poses[tf[0].message.transforms[0].child_frame_id]
-        for axis, colour in zip(range(3), ('r', 'g', 'b')):
-            end = base[:3, 3] + 0.3 * base[:3, axis]
-            ax.plot(*zip(base[:3, 3], end), color=colour, lw=2)
-        ax.text(base[0, 3], base[1, 3], base[2, 3] + 0.9, f't = {t:g} s', fontsize=8)
-    span = np.ptp(path[:, :2], axis=0).max() / 2 + 1.0
-    centre = path[:, :2].mean(axis=0)
-    ax.set_xlim(centre[0] - span, centre[0] + span)
-    ax.set_ylim(centre[1] - span / 3, centre[1] + span / 3)
-    ax.set_zlim(0, 2 * span / 3)
-    ax.set_box_aspect((3, 1, 1))
-    ax.set_xlabel(f'x [m] ({root})')
-    ax.set_ylabel('y [m]')
-    ax.set_zlabel('z [m]')
-    ax.view_init(elev=20, azim=-60)
-    ax.set_title(f'{args.run.rsplit("/", 1)[-1]}: the URDF posed by the recorded /tf '
-                 '(base_link axes: x red, y green, z blue)', fontsize=9)
-    ax.legend(loc='upper left', fontsize=8)
+        wide.text(base[0, 3], base[1, 3], base[2, 3] + 1.0, f'{t:g} s', fontsize=8)
+        if t == times[len(times) // 2]:
+            _draw(close, poses, lines, axes=tuple(poses), length=0.15)
+            _limits(close, np.array([p[:3, 3] for f, p in poses.items() if f != root]),
+                    margin=0.3)
+            close.set_title(f'every TF frame at t = {t:g} s (x red, y green, z blue)',
+                            fontsize=9)
+    lo, hi = path.min(axis=0), path.max(axis=0)
+    _limits(wide, np.array([lo, hi, [lo[0], lo[1], 4.0]]), margin=1.0)
+    wide.set_title(f'{args.run.rsplit("/", 1)[-1]}: the URDF posed by the recorded /tf',
+                   fontsize=9)
+    wide.legend(loc='upper left', fontsize=8)
+    for ax in (close, wide):
+        ax.set_xlabel(f'x [m] ({root})')
+        ax.set_ylabel('y [m]')
+        ax.set_zlabel('z [m]')
+    close.view_init(elev=15, azim=-125)
+    wide.view_init(elev=35, azim=-70)
     fig.tight_layout()
     fig.savefig(args.output, dpi=110)
     return 0

@@ -131,7 +131,12 @@ def _by_topic(items, key):
 
 def check_decodes_exactly(node, path):
     """Both JS reading modes decode every message to the project reader's values; the
-    messages (JS dicts, file order)."""
+    messages (JS dicts, file order).
+
+    read_mcap gives the messages sorted by log time, ties in file order; so does the indexed
+    reader (ties broken by offset), and so does a stable sort of the stream reader's (file
+    order): message i of each is the same message.
+    """
     contents = recording.read_mcap(path)
     assert contents.complete and contents.damaged == 0, contents.note
     ours = contents.messages
@@ -143,21 +148,18 @@ def check_decodes_exactly(node, path):
         assert end['messages'] == len(js) == len(ours)
         assert end['statisticsMessageCount'] == str(len(ours))
         assert end['topics'] == counts
-        if mode == 'stream':   # file order, like read_mcap
-            assert [(m['topic'], int(m['logTime'])) for m in js] == \
-                [(m.topic, m.log_time) for m in ours]
+        if mode == 'stream':
             stream = js
-        js_topics = _by_topic(js, lambda m: m['topic'])
-        for topic, mine in _by_topic(ours, lambda m: m.topic).items():
-            theirs = sorted(js_topics[topic], key=lambda m: int(m['logTime']))
-            mine = sorted(mine, key=lambda m: m.log_time)
-            for i, (a, b) in enumerate(zip(theirs, mine)):
-                assert (a['schema'], int(a['logTime']), int(a['publishTime'])) == \
-                    (b.msgtype, b.log_time, b.publish_time), f'{mode} {topic}[{i}]'
-                # All of the CDR is read but the final alignment padding.
-                assert 0 <= a['bytes'] - a['decodedBytes'] < 4, f'{mode} {topic}[{i}]: {a}'
-                found = difference(a['message'], b.message)
-                assert not found, f'{mode} {topic}[{i}] {found}'
+            js = sorted(js, key=lambda m: int(m['logTime']))
+        assert [(m['topic'], int(m['logTime'])) for m in js] == \
+            [(m.topic, m.log_time) for m in ours], f'{mode}: not the same messages'
+        for i, (a, b) in enumerate(zip(js, ours)):
+            what = f'{mode} message {i} ({b.topic} at {b.log_time} ns)'
+            assert (a['schema'], int(a['publishTime'])) == (b.msgtype, b.publish_time), what
+            # All of the CDR is read but the final alignment padding.
+            assert 0 <= a['bytes'] - a['decodedBytes'] < 4, f'{what}: {a}'
+            found = difference(a['message'], b.message)
+            assert not found, f'{what}: {found}'
     return stream
 
 

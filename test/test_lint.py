@@ -1,4 +1,4 @@
-"""flake8 with ament_flake8's configuration (setup.cfg) over the package, tests and benchmarks.
+"""flake8 with ament_flake8's configuration (setup.cfg) over the package, tests, benchmarks, tools.
 
 Zero findings: pycodestyle at 99 columns, pyflakes, Google import order (flake8-import-order),
 single quotes (flake8-quotes).
@@ -15,7 +15,7 @@ REPO = pathlib.Path(__file__).resolve().parents[1]
 def test_flake8_finds_nothing():
     result = subprocess.run(
         [sys.executable, '-m', 'flake8', '--config', str(REPO / 'setup.cfg'),
-         'bicycle_sim', 'test', 'benchmarks'],
+         'bicycle_sim', 'test', 'benchmarks', 'tools'],
         cwd=REPO, capture_output=True, text=True)
     assert result.returncode == 0, result.stdout + result.stderr
 

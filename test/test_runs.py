@@ -56,13 +56,17 @@ def test_simulate_writes_every_topic_readable_by_independent_readers(simulated):
                      '/pose': 'geometry_msgs/msg/PoseStamped',
                      '/odom': 'nav_msgs/msg/Odometry',
                      '/markers': 'visualization_msgs/msg/MarkerArray',
+                     '/tf': 'tf2_msgs/msg/TFMessage',
+                     '/tf_static': 'tf2_msgs/msg/TFMessage',
+                     '/robot_description': 'std_msgs/msg/String',
                      '/fallen': 'std_msgs/msg/Bool',
                      '/events': 'std_msgs/msg/String',
                      '/roll_torque': 'std_msgs/msg/Float64',
                      '/rear_wheel_torque': 'std_msgs/msg/Float64',
                      '/steer_torque': 'std_msgs/msg/Float64'}
-    for topic in ('/joint_states', '/state', '/pose', '/odom', '/markers'):
+    for topic in ('/joint_states', '/state', '/pose', '/odom', '/markers', '/tf'):
         assert counts[topic] == 301   # 100 Hz x 3 s, plus the initial state
+    assert counts['/tf_static'] == counts['/robot_description'] == 1
     assert counts['/steer_torque'] == 3 and counts['/rear_wheel_torque'] == 2
     stamps = [s.header.stamp.sec + 1e-9 * s.header.stamp.nanosec for s in states]
     assert np.all(np.diff(stamps) > 0) and stamps[-1] == pytest.approx(3.0, abs=1e-12)
