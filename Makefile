@@ -7,6 +7,7 @@ JS_STAMP := test/js/node_modules/.installed
 DURATION ?= 10
 SPEED ?= 4.6
 CONTROLLER ?= 0
+FOXGLOVE_PORT ?= 0
 
 .PHONY: setup run test bench generate clean
 
@@ -32,10 +33,10 @@ generate: setup
 # bicycle, 4.6 m/s, roll rate 0.5 rad/s) in real time for $(DURATION) s (0: until Ctrl-C),
 # recorded under runs/, then the analysis summary.  CONTROLLER=1 adds the balance controller
 # in its own process; SPEED sets the initial and target speed (e.g. SPEED=2.0, which the
-# bicycle alone cannot ride).
+# bicycle alone cannot ride); FOXGLOVE_PORT=8765 serves it live to the Foxglove app.
 run: setup
 	$(VENV)/bin/bicycle_sim demo --duration $(DURATION) --speed $(SPEED) \
-		$(if $(filter 1,$(CONTROLLER)),--controller)
+		--foxglove-port $(FOXGLOVE_PORT) $(if $(filter 1,$(CONTROLLER)),--controller)
 
 # The npm packages of test/test_foxglove_decode.py (the Foxglove app's MCAP and ROS 2 decoders,
 # pinned in test/js/package-lock.json).  Without npm that test skips.

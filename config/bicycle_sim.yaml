@@ -32,5 +32,7 @@
     foxglove_port: 0               # Foxglove WebSocket server port; 0 = off (read-only)
     foxglove_address: 127.0.0.1    # address it listens on (read-only)
     record: ''                     # MCAP file (*.mcap) or directory for <timestamp>.mcap; '' = off (read-only)
-    duration: 0.0                  # stop after this many wall-clock seconds; 0 = run forever (read-only)
+    duration: 0.0                  # stop after this much simulated time [s]; 0 = run forever (read-only)
+    lockstep: false                # with real_time_factor 0: wait for the controller's answers (read-only)
+    lockstep_timeout: 1.0          # [s] of wall time a lockstep wait lasts at most
     start_paused: false            # start paused until the pause service resumes it (read-only)

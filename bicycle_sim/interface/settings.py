@@ -80,15 +80,23 @@ SETTINGS = (
     SettingSpec('frame_prefix', '', 'Prefix of every frame id published (e.g. "bike1/"), so '
                 'bicycles in separate namespaces have separate TF trees; the URDF keeps '
                 'unprefixed link names, as robot_state_publisher does.', read_only=True),
-    SettingSpec('foxglove_port', 0, 'TCP port of a Foxglove WebSocket server serving the '
+    SettingSpec('foxglove_port', 0, 'TCP port [-] of a Foxglove WebSocket server serving the '
                 'topics live (the Foxglove app: Open connection, ws://ADDRESS:PORT); 0 = off.',
                 (0, 65535), read_only=True),
     SettingSpec('foxglove_address', '127.0.0.1', 'Address the Foxglove WebSocket server '
                 'listens on (0.0.0.0: every interface).', read_only=True),
     SettingSpec('record', '', 'Record the run: a path ending in .mcap, or a directory in which '
                 '<YYYYmmdd-HHMMSS>.mcap is created; empty = no recording.', read_only=True),
-    SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
-                '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+    SettingSpec('duration', 0.0, 'Stop the node after this much simulated time [s] (paused '
+                'time does not count); 0 = run until SIGINT/SIGTERM.', (0.0, 1e9),
+                read_only=True),
+    SettingSpec('lockstep', False, 'With real_time_factor 0: after each publication wait '
+                'until every torque topic that has a publisher has answered (or '
+                'lockstep_timeout), so simulator and controller run as one deterministic '
+                'program.', read_only=True),
+    SettingSpec('lockstep_timeout', 1.0, 'Longest wait [s] of wall time for the answers in '
+                'lockstep; a timeout is counted (diagnostics) and the run goes on.',
+                (0.001, 3600.0)),
     SettingSpec('start_paused', False, 'Start paused (the state is published, the clock '
                 'stands still) until the pause service is called with false.', read_only=True),
 )
@@ -166,8 +174,16 @@ def check(settings):
     for name in ('frame_id', 'base_frame_id'):
         check_frame(name, settings[name], empty=False)
     check_frame('frame_prefix', settings['frame_prefix'], empty=True)
+    check_lockstep(settings)
     check_initial_conditions(settings)
     return ratio
+
+
+def check_lockstep(settings):
+    """Raise ValueError if lockstep is on with a real_time_factor other than 0."""
+    if settings['lockstep'] and settings['real_time_factor'] != 0.0:
+        raise ValueError(f'lockstep needs real_time_factor 0.0 (as fast as the answers come), '
+                         f'got {settings["real_time_factor"]!r}')
 
 
 def check_change(settings, changes, name=None):
@@ -182,4 +198,6 @@ def check_change(settings, changes, name=None):
         publish_ratio(int(new['rate_hz']), new['publish_rate_hz'])
     if 'on_fall' in names:
         check_on_fall(new['on_fall'])
+    if 'real_time_factor' in names:
+        check_lockstep(new)
     check_initial_conditions(new, [p for p in FALL_LIMITS if p[0] in names or p[1] in names])

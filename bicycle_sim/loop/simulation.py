@@ -35,14 +35,21 @@ Hooks (attributes, callables; the defaults do nothing), called from the stepping
     ``on_fall: reset`` could not reset (a ValueError); the bicycle stays fallen.
 ``on_event(kind, info)``
     What a recording needs to replay the run, under the lock: ``'reset'`` (after every reset
-    but the one in the constructor; info ``cause``: ``'request'`` or ``'fall'``, ``state``:
-    ``{'q': [...], 'u': [...]}`` the state reset to), ``'pause'`` and ``'resume'`` (when the
-    paused state changes) and ``'settings'`` (after :meth:`configure`; info ``settings``: the
-    changes).  Every info has ``clock_ns``, the clock at which it happened.
+    but the one in the constructor, and after :meth:`set_state`; info ``cause``:
+    ``'request'``, ``'fall'`` or ``'state'``, ``state``: ``{'q': [...], 'u': [...]}`` the state
+    reset to; after a reset of the clock to 0 also ``time_reset_from_ns``, the clock before
+    it), ``'pause'`` and ``'resume'`` (when the paused state changes) and ``'settings'`` (after
+    :meth:`configure`; info ``settings``: the changes).  Every info has ``clock_ns``, the clock
+    at which it happened.
+``on_steps_done(taken, cancelled)``
+    A :meth:`grant` of steps while paused has ended (all taken, cancelled, a fall or a
+    failed integration), after its last publication; outside the lock.
 
 Steps are taken in chunks that end at publication ticks, where a command arrives or times
 out; the fall check runs after each chunk (one step at a time near the steer limit, so that a
-steer fall ends the run at the first step beyond it).
+steer fall ends the run at the first step beyond it).  While paused, :meth:`grant` lets an
+exact number of steps run (simulation_interfaces' StepSimulation): publications every
+``publish_ratio`` of them counted from the grant, and one after the last.
 """
 
 import threading
@@ -81,6 +88,7 @@ class SimulationLoop:
                              f'({self.rate_hz} Hz)')
         self.on_publish = self.on_command = self.on_fall = _nothing
         self.on_diverge = self.on_reset = self.on_reset_failed = self.on_event = _nothing
+        self.on_steps_done = _nothing
         self.lock = threading.RLock()
         self.clock = StepClock(self.rate_hz, clock_ns)
         self.clock_ns = int(clock_ns)
@@ -96,6 +104,10 @@ class SimulationLoop:
         self.detect_falls = True
         self.error = None
         self.phase = 0
+        #: Steps still to take while paused (:meth:`grant`), and taken so far in the grant.
+        self.granted = 0
+        self.granted_taken = 0
+        self._grant_cancelled = None   # None: no grant; else whether it was cancelled
         self._events = sorted(events, key=lambda e: e[0])
         self._next_event = 0
         if reset:
@@ -128,8 +140,9 @@ class SimulationLoop:
 
     @property
     def running(self):
-        """True while the bicycle moves: not paused, fallen or diverged."""
-        return not (self.paused or self.fallen or self.diverged)
+        """True while the bicycle moves: not paused (but for granted steps), fallen or
+        diverged."""
+        return not ((self.paused and self.granted <= 0) or self.fallen or self.diverged)
 
     @property
     def status(self):
@@ -137,27 +150,44 @@ class SimulationLoop:
         return ('diverged' if self.diverged else 'fallen' if self.fallen
                 else 'paused' if self.paused else 'running')
 
-    def reset(self, cause='request'):
-        """Back to the initial conditions; the clock continues.  ValueError changes nothing.
+    def reset(self, cause='request', time=False):
+        """Back to the initial conditions; the clock continues (``time``: starts again at 0).
 
-        ``cause`` ('request' or 'fall') goes to :attr:`on_event`.
+        ``cause`` ('request' or 'fall') goes to :attr:`on_event`.  ValueError changes nothing.
         """
         with self.lock:
             self.sim.reset(**self.initial_conditions())
-            self.clock = StepClock(self.rate_hz, self.clock_ns)
-            self.commands.clear()
-            self.fallen = False
-            self.diverged = False
-            self.error = None
-            self.on_reset()
-            self.on_event('reset', {'clock_ns': self.clock_ns, 'cause': cause,
-                                    'state': {'q': self.sim.q.tolist(),
-                                              'u': self.sim.u.tolist()}})
+            self._restart(cause, time)
+
+    def set_state(self, q, u, time=False):
+        """Set the bicycle's state (``Simulator.set_state``: Moore q, independent u) as a reset
+        does: commands cleared, not fallen; ValueError (inconsistent state) changes nothing."""
+        with self.lock:
+            self.sim.set_state(q, u)
+            self._restart('state', time)
+
+    def _restart(self, cause, time):
+        info = {'cause': cause}
+        if time and self.clock_ns != 0:
+            info['time_reset_from_ns'] = self.clock_ns
+            self.clock_ns = 0
+        # The clock continues from clock_ns at the simulator's step count (0 after a reset).
+        self.clock = StepClock(self.rate_hz, 0)
+        self.clock = StepClock(self.rate_hz, self.clock_ns - self.clock.at(self.sim.steps))
+        self.commands.clear()
+        self.fallen = False
+        self.diverged = False
+        self.error = None
+        self.on_reset()
+        self.on_event('reset', dict(info, clock_ns=self.clock_ns, state={
+            'q': self.sim.q.tolist(), 'u': self.sim.u.tolist()}))
 
     def pause(self, paused):
         """Pause (True) or resume (False) the stepping."""
         with self.lock:
             changed = self.paused != bool(paused)
+            if changed and not paused:
+                self.cancel_grant()   # resuming ends a grant of steps
             self.paused = bool(paused)
             if changed:
                 self.on_event('pause' if paused else 'resume', {'clock_ns': self.clock_ns})
@@ -178,15 +208,65 @@ class SimulationLoop:
 
     def tick(self, n):
         """Run ``n`` ticks of the fixed-rate loop: a step each while running, and
-        :attr:`on_publish` at every publication tick."""
+        :attr:`on_publish` at every publication tick.  During a :meth:`grant` a tick is one
+        of its steps, and the grant ends (with a publication) when they are done."""
         while n > 0:
             chunk = min(n, self.ticks_to_publication())
+            if self.granting:
+                chunk = min(chunk, max(1, self.granted))
             self.advance(chunk)
             n -= chunk
             self.phase += chunk
             if self.phase >= self.publish_ratio:
                 self.phase = 0
                 self.on_publish()
+            if self.granting and (self.granted <= 0 or self.fallen or self.diverged):
+                self._end_grant()
+                return
+
+    @property
+    def granting(self):
+        """True while a :meth:`grant` is in progress."""
+        return self._grant_cancelled is not None
+
+    def grant(self, n):
+        """Take exactly ``n`` steps while paused, as fast as the caller ticks (StepSimulation).
+
+        ValueError (nothing changes) unless paused, upright and no grant is in progress.  The
+        grant ends with :attr:`on_steps_done` after its last publication.
+        """
+        n = int(n)
+        with self.lock:
+            if n < 1:
+                raise ValueError(f'steps must be at least 1, got {n}')
+            if not self.paused:
+                raise ValueError('the simulation is not paused (steps are taken only when '
+                                 'paused)')
+            if self.fallen or self.diverged:
+                raise ValueError(f'the bicycle has {self.status}: reset it first')
+            if self.granting:
+                raise ValueError(f'{self.granted} steps of an earlier request are still to '
+                                 'be taken')
+            self.granted, self.granted_taken, self.phase = n, 0, 0
+            self._grant_cancelled = False
+
+    def cancel_grant(self):
+        """Stop a grant in progress after the step being taken (its end is reported as
+        cancelled); False if there is none."""
+        with self.lock:
+            if not self.granting:
+                return False
+            self.granted, self._grant_cancelled = 0, True
+            return True
+
+    def _end_grant(self):
+        if self.phase != 0:
+            self.phase = 0
+            self.on_publish()
+        with self.lock:
+            taken, cancelled = self.granted_taken, self._grant_cancelled
+            self.granted, self._grant_cancelled = 0, None
+        self.on_steps_done(taken, cancelled)
 
     def advance(self, n):
         """Take up to ``n`` steps while running; return the number taken."""
@@ -195,6 +275,8 @@ class SimulationLoop:
             while taken < n and self.running:
                 self._take_due_events()
                 m = self._steps_near_steer_limit(self._steps_until_change(n - taken))
+                if self.paused:   # steps granted while paused
+                    m = min(m, self.granted)
                 t4, t6, t7 = conventions.torques_from_commands(
                     *self.commands.active(self.clock_ns)[0])
                 before = self.sim.steps
@@ -202,11 +284,13 @@ class SimulationLoop:
                     self.sim.step(m, roll_torque=t4, rear_wheel_torque=t6, steer_torque=t7)
                 except IntegrationError as exc:
                     taken += self.sim.steps - before
+                    self._count_granted(self.sim.steps - before)
                     self.clock_ns = self.clock.at(self.sim.steps)
                     self.diverged, self.error = True, exc
                     self.on_diverge(exc)
                     break
                 taken += m
+                self._count_granted(m)
                 self.clock_ns = self.clock.at(self.sim.steps)
                 q = self.sim.q
                 roll = float(q[ROLL])
@@ -217,6 +301,11 @@ class SimulationLoop:
                 elif abs(q[STEER]) > self.steer_limit:
                     self._fell(roll, 'steer')
         return taken
+
+    def _count_granted(self, m):
+        if self.paused:
+            self.granted -= m
+            self.granted_taken += m
 
     def _steps_near_steer_limit(self, n):
         """Steps (1..n) that cannot carry |steer| past steer_limit unnoticed: one at a time

@@ -86,8 +86,9 @@ from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.errors import ParameterError, RecordingError
 from bicycle_sim.interface import settings as st, topics
 from bicycle_sim.interface.settings import SETTINGS
-from bicycle_sim.loop.clock import s_from_ns
-from bicycle_sim.loop.realtime import FixedRateScheduler, reduce_timer_slack, sleep_until
+from bicycle_sim.loop.clock import ns_from_s, s_from_ns
+from bicycle_sim.loop.driver import Driver, Lockstep
+from bicycle_sim.loop.realtime import FixedRateScheduler
 from bicycle_sim.loop.simulation import SimulationLoop
 from bicycle_sim.ros.messages import (BicycleMessages, diagnostic_array, message_class,
                                       qos_profile, Snapshot)
@@ -137,21 +138,25 @@ class BicycleSimNode(Node):
         settings = declare_settings(self, SETTINGS)
         self._loop, self._messages, self._bicycle_path = make_loop(settings)
         self._rate_hz = self._loop.rate_hz
-        self._pending_rtf = None
         self._scheduler = FixedRateScheduler(1.0 / self._rate_hz, settings['real_time_factor'],
                                              max_lag=MAX_LAG)
+        self._lockstep = (Lockstep(settings['lockstep_timeout'], self._command_sources)
+                          if settings['lockstep'] else None)
+        self._sources = (0.0, ())
         self._create_interfaces(settings)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._diag_last = (time.monotonic(), time.process_time(), self._loop.clock_ns)
         self._wall_start = time.monotonic()
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
-        #: Done when the node should stop (``duration`` elapsed, or the stepping thread
-        #: failed: then ``failure`` is the exception); main() spins until then.
+        #: Done when the node should stop (``duration`` of simulated time elapsed, QUITTING,
+        #: or the stepping thread failed: then ``failure`` is the exception); main() spins
+        #: until then.
         self.finished = Future()
         self.failure = None
-        if settings['duration'] > 0.0:
-            self._duration_timer = self.create_timer(settings['duration'], self._on_duration,
-                                                     clock=steady)
+        end_ns = (self._loop.clock_ns + ns_from_s(settings['duration'])
+                  if settings['duration'] > 0.0 else None)
+        self._driver = Driver(self._loop, self._scheduler, SPIN_WAIT, self._lockstep, end_ns,
+                              on_end=self._on_duration)
         #: ``writing PATH failed after N messages: REASON`` once the recording failed.
         self.recording_error = None
         self._start_outputs(settings)
@@ -162,7 +167,6 @@ class BicycleSimNode(Node):
             self._out.send(topic, msg, self._loop.clock_ns)
         self._publish_fallen()
 
-        self._stop = threading.Event()
         self._thread = threading.Thread(target=self._step_loop, name='bicycle_sim_step',
                                         daemon=True)
         self.get_logger().info(
@@ -171,7 +175,8 @@ class BicycleSimNode(Node):
             f'{self._rate_hz / self._loop.publish_ratio:g} Hz, '
             f'real_time_factor {settings["real_time_factor"]:g}'
             + (', /clock' if settings['publish_clock'] else '')
-            + (f', stopping after {settings["duration"]:g} s'
+            + (', lockstep' if settings['lockstep'] else '')
+            + (f', stopping after {settings["duration"]:g} s of simulated time'
                if settings['duration'] > 0.0 else ''))
         self._thread.start()
 
@@ -228,7 +233,8 @@ class BicycleSimNode(Node):
 
     def destroy_node(self):
         """Stop the stepping thread, log the loop statistics, then destroy the node."""
-        stop = getattr(self, '_stop', None)
+        driver = getattr(self, '_driver', None)
+        stop = driver.stop if driver is not None else None
         summary = None
         logger_name = self.get_logger().name
         if stop is not None and not stop.is_set():
@@ -253,9 +259,14 @@ class BicycleSimNode(Node):
         return result
 
     def _on_duration(self):
-        self._duration_timer.cancel()
+        """The stepping thread reached the end of ``duration`` (simulated time)."""
         self.get_logger().info(
-            f'duration {self._loop.settings["duration"]:g} s elapsed, stopping')
+            f'duration {self._loop.settings["duration"]:g} s of simulated time elapsed, '
+            'stopping')
+        self.quit()
+
+    def quit(self):
+        """Stop the node cleanly (main() returns 0), from any thread."""
         if not self.finished.done():
             self.finished.set_result(True)
 
@@ -273,33 +284,10 @@ class BicycleSimNode(Node):
     # stepping thread
 
     def _step_loop(self):
-        reduce_timer_slack()
-        loop, scheduler = self._loop, self._scheduler
-        scheduler.start(time.monotonic())
         try:
-            while not self._stop.is_set():
-                if self._pending_rtf is not None:
-                    rtf, self._pending_rtf = self._pending_rtf, None
-                    scheduler.set_real_time_factor(rtf, time.monotonic())
-                if scheduler.real_time_factor > 0.0:
-                    if not sleep_until(scheduler.next_deadline(), spin=SPIN_WAIT,
-                                       max_sleep=0.05):
-                        continue
-                    n = scheduler.poll(time.monotonic())
-                elif loop.running:
-                    n = loop.ticks_to_publication()
-                else:  # as fast as possible, but nothing to step: publish at the wall rate
-                    self._stop.wait(loop.publish_ratio / self._rate_hz)
-                    loop.phase = 0
-                    self._publish()
-                    continue
-                while n > 0 and not self._stop.is_set():
-                    chunk = min(n, loop.ticks_to_publication())
-                    loop.tick(chunk)
-                    scheduler.advance(chunk)
-                    n -= chunk
+            self._driver.run()
         except Exception as exc:  # noqa: B902 - report, never die silently
-            if self._stop.is_set() or not self.context.ok():
+            if self._driver.stop.is_set() or not self.context.ok():
                 # Stopping, or the context was shut down under the thread (not by run(),
                 # which stops the thread first): a publish failed because of that, the end.
                 return
@@ -318,6 +306,8 @@ class BicycleSimNode(Node):
         order they happened (a reset at a frozen clock is after the states before it).
         """
         out = self._out
+        if self._lockstep is not None:
+            self._lockstep.expect()
         with self._loop.lock:
             snap = Snapshot(self._loop.sim, self._loop.clock_ns)
             messages = list(self._messages.update(snap).items())
@@ -387,6 +377,8 @@ class BicycleSimNode(Node):
     def _receive(self, name, value):
         """A torque command from a subscription or the Foxglove view (any thread)."""
         warning = self._loop.receive(name, value)
+        if self._lockstep is not None:
+            self._lockstep.received(name)
         # One call site per kind: rclpy throttles per call site.
         if warning is None:
             return
@@ -429,7 +421,17 @@ class BicycleSimNode(Node):
         if self._out.view is not None:
             self._out.view.set_parameters(changes)
         if 'real_time_factor' in changes:
-            self._pending_rtf = float(changes['real_time_factor'])
+            self._driver.set_real_time_factor(changes['real_time_factor'])
+
+    def _command_sources(self):
+        """The command topics that have a publisher (lockstep waits for those), cached 0.5 s."""
+        now = time.monotonic()
+        checked, names = self._sources
+        if now - checked > 0.5:
+            names = tuple(name for name in topics.COMMAND_TOPICS if self.count_publishers(
+                self.resolve_topic_name(name)) > 0)
+            self._sources = (now, names)
+        return names
 
 
 def main(args=None):

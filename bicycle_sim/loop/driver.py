@@ -1,0 +1,156 @@
+"""What drives a :class:`~bicycle_sim.loop.simulation.SimulationLoop` in the node (ROS-free).
+
+:class:`Driver` is the node's stepping thread: it ticks the loop
+
+* in real time (``real_time_factor > 0``): locked to the wall clock times the factor by a
+  :class:`~bicycle_sim.loop.realtime.FixedRateScheduler` (late ticks caught up, counted);
+* as fast as possible (``real_time_factor == 0``), a publication period per tick call, and in
+  **lockstep** (:class:`Lockstep`): after each publication it waits until every torque topic
+  that has a publisher has answered (or a timeout of wall time, counted), so a controller and
+  the simulator run as one deterministic program;
+* through a grant of steps while paused (``SimulationLoop.grant``: StepSimulation), as fast as
+  possible at any real-time factor;
+* until the clock reaches ``end_ns`` (the node's ``duration``, simulated time), exactly.
+
+While nothing moves at ``real_time_factor == 0`` (paused, fallen) it publishes at the
+publication rate of the wall clock, so subscribers still see the frozen state.
+"""
+
+import threading
+import time
+
+from bicycle_sim.loop.realtime import reduce_timer_slack, sleep_until
+
+
+class Lockstep:
+    """After each publication, wait for one command on every torque topic with a publisher.
+
+    ``sources()`` names the command topics that have a publisher now (the node asks its ROS
+    graph; cached by the caller).  :meth:`expect` is called at a publication before it is sent,
+    :meth:`received` for each command, :meth:`wait` by the stepping thread before it steps on.
+    """
+
+    def __init__(self, timeout, sources):
+        self.timeout = float(timeout)
+        self._sources = sources
+        self._cond = threading.Condition()
+        self._waiting = set()
+        #: Publications answered in time, and those whose wait ran into the timeout.
+        self.answered = 0
+        self.timeouts = 0
+        #: The topics that did not answer at the last timeout.
+        self.missing = ()
+
+    def expect(self):
+        """A state is about to be published: wait for an answer on each source."""
+        names = set(self._sources())
+        with self._cond:
+            self._waiting = names
+
+    def received(self, name):
+        """A command arrived on ``name``."""
+        with self._cond:
+            if name in self._waiting:
+                self._waiting.discard(name)
+                if not self._waiting:
+                    self._cond.notify_all()
+
+    def wait(self, stop):
+        """Wait for the answers (True), the timeout (False, counted) or ``stop`` (an Event)."""
+        deadline = time.monotonic() + self.timeout
+        with self._cond:
+            while self._waiting and not stop.is_set():
+                remaining = deadline - time.monotonic()
+                if remaining <= 0.0:
+                    self.timeouts += 1
+                    self.missing = tuple(sorted(self._waiting))
+                    self._waiting = set()
+                    return False
+                self._cond.wait(min(remaining, 0.05))
+            self.answered += 1
+            return True
+
+
+class Driver:
+    """The stepping thread of the node (see the module docstring)."""
+
+    def __init__(self, loop, scheduler, spin=50e-6, lockstep=None, end_ns=None,
+                 on_end=None):
+        self.loop = loop
+        self.scheduler = scheduler
+        self.spin = spin
+        self.lockstep = lockstep
+        self.end_ns = end_ns
+        self.on_end = on_end or (lambda: None)
+        self.stop = threading.Event()
+        self._pending_rtf = None
+        self._ended = False
+
+    def set_real_time_factor(self, real_time_factor):
+        """Change the real-time factor (from any thread; applied by the stepping thread)."""
+        self._pending_rtf = float(real_time_factor)
+
+    def _ticks(self, n):
+        """At most n, and not past end_ns."""
+        loop = self.loop
+        if self.end_ns is not None and not loop.granting and loop.running:
+            n = min(n, max(0, loop.clock.steps_at(self.end_ns) - loop.sim.steps))
+        return n
+
+    def _end_reached(self):
+        if (not self._ended and self.end_ns is not None
+                and self.loop.clock_ns >= self.end_ns):
+            self._ended = True
+            self.on_end()
+        return self._ended
+
+    def run(self):
+        """Tick until :attr:`stop` is set (exceptions propagate to the caller)."""
+        reduce_timer_slack()
+        loop, scheduler = self.loop, self.scheduler
+        scheduler.start(time.monotonic())
+        while not self.stop.is_set():
+            if self._pending_rtf is not None:
+                rtf, self._pending_rtf = self._pending_rtf, None
+                scheduler.set_real_time_factor(rtf, time.monotonic())
+            if loop.granting:
+                loop.tick(loop.ticks_to_publication())
+                if not loop.granting:   # done: real time goes on from now
+                    scheduler.start(time.monotonic())
+                continue
+            if self._end_reached():
+                self.stop.wait(0.05)
+                continue
+            if scheduler.real_time_factor > 0.0:
+                if not sleep_until(scheduler.next_deadline(), spin=self.spin, max_sleep=0.05):
+                    continue
+                n = scheduler.poll(time.monotonic())
+            elif loop.running:
+                n = loop.ticks_to_publication()
+            else:   # as fast as possible, but nothing to step: publish at the wall rate
+                self.stop.wait(loop.publish_ratio / loop.rate_hz)
+                loop.phase = 0
+                loop.on_publish()
+                continue
+            self._run_ticks(n)
+
+    def _run_ticks(self, n):
+        loop, scheduler = self.loop, self.scheduler
+        while n > 0 and not self.stop.is_set() and not loop.granting:
+            chunk = min(n, loop.ticks_to_publication())
+            limited = self._ticks(chunk) if loop.running else chunk
+            if limited == 0:
+                self._end_reached()
+                return
+            published = limited == loop.ticks_to_publication()
+            loop.tick(limited)
+            scheduler.advance(limited)
+            n -= limited
+            if limited < chunk:   # stopped at end_ns: publish the final state
+                loop.phase = 0
+                loop.on_publish()
+                self._end_reached()
+                return
+            if (published and self.lockstep is not None and loop.running
+                    and scheduler.real_time_factor == 0.0):
+                self.lockstep.wait(self.stop)
