@@ -19,6 +19,7 @@ publication rate of the wall clock, so subscribers still see the frozen state.
 import threading
 import time
 
+from bicycle_sim.loop.clock import s_from_ns
 from bicycle_sim.loop.realtime import reduce_timer_slack, sleep_until
 
 
@@ -28,13 +29,28 @@ class Lockstep:
     ``sources()`` names the command topics that have a publisher now (the node asks its ROS
     graph; cached by the caller).  :meth:`expect` is called at a publication before it is sent,
     :meth:`received` for each command, :meth:`wait` by the stepping thread before it steps on.
+
+    Commands carry no stamp, so an answer is matched to a state by order: the first command
+    on each topic after a publication answers it.  That holds once no answer to an earlier
+    publication is in flight: :meth:`drain` (at every resume, when the frozen state has been
+    published at the wall rate and answered many times) waits until the commands stop
+    coming.  A timeout breaks the order until the next drain (it is counted and reported).
     """
 
-    def __init__(self, timeout, sources):
+    #: A resume waits until no command has come for this long [s] of wall time (at most
+    #: DRAIN_LIMIT): the answers to the frozen states published while paused are all in.
+    DRAIN_QUIET = 0.1
+    DRAIN_LIMIT = 2.0
+
+    def __init__(self, timeout, sources, on_timeout=None):
+        """``on_timeout(missing)``: called (stepping thread) with the topics that did not
+        answer within ``timeout`` [s] of wall time."""
         self.timeout = float(timeout)
         self._sources = sources
+        self._on_timeout = on_timeout or (lambda missing: None)
         self._cond = threading.Condition()
         self._waiting = set()
+        self._last_received = 0.0
         #: Publications answered in time, and those whose wait ran into the timeout.
         self.answered = 0
         self.timeouts = 0
@@ -50,10 +66,24 @@ class Lockstep:
     def received(self, name):
         """A command arrived on ``name``."""
         with self._cond:
+            self._last_received = time.monotonic()
             if name in self._waiting:
                 self._waiting.discard(name)
                 if not self._waiting:
                     self._cond.notify_all()
+
+    def drain(self, stop):
+        """Wait until no command has arrived for :data:`DRAIN_QUIET` s (or ``stop``)."""
+        limit = time.monotonic() + self.DRAIN_LIMIT
+        while not stop.is_set():
+            now = time.monotonic()
+            with self._cond:
+                quiet = now - self._last_received
+            if quiet >= self.DRAIN_QUIET or now >= limit:
+                break
+            stop.wait(self.DRAIN_QUIET - quiet)
+        with self._cond:
+            self._waiting = set()
 
     def wait(self, stop):
         """Wait for the answers (True), the timeout (False, counted) or ``stop`` (an Event)."""
@@ -65,6 +95,7 @@ class Lockstep:
                     self.timeouts += 1
                     self.missing = tuple(sorted(self._waiting))
                     self._waiting = set()
+                    self._on_timeout(self.missing)
                     return False
                 self._cond.wait(min(remaining, 0.05))
             self.answered += 1
@@ -85,6 +116,35 @@ class Driver:
         self.stop = threading.Event()
         self._pending_rtf = None
         self._ended = False
+        self._was_running = loop.running
+
+    def statistics(self, wall_start):
+        """The loop statistics (the node's diagnostics values) as a dict of strings and ints;
+        ``wall_start``: the monotonic time the run started."""
+        s = self.scheduler.statistics.summary()
+        now = time.monotonic()
+        with self.loop.lock:
+            clock_ns, status, falls = self.loop.clock_ns, self.loop.status, self.loop.falls
+        values = {
+            'state': status,
+            'sim_time': f'{s_from_ns(clock_ns):.6f}',
+            'wall_time': f'{now - wall_start:.6f}',
+            'real_time_factor_target': f'{self.scheduler.real_time_factor:g}',
+            'steps': s['ticks'],
+            'missed_deadlines': s['missed_deadlines'],
+            'resynchronisations': s['resynchronisations'],
+            'dropped_steps': s['dropped_ticks'],
+            'lateness_mean_us': f'{s["lateness_mean"] * 1e6:.1f}',
+            'lateness_p50_us': f'{s["lateness_p50"] * 1e6:.1f}',
+            'lateness_p99_us': f'{s["lateness_p99"] * 1e6:.1f}',
+            'lateness_max_us': f'{s["lateness_max"] * 1e6:.1f}',
+            'lag_us': f'{self.scheduler.lag() * 1e6:.1f}',
+            'falls': falls,
+        }
+        if self.lockstep is not None:
+            values['lockstep_answered'] = self.lockstep.answered
+            values['lockstep_timeouts'] = self.lockstep.timeouts
+        return values
 
     def set_real_time_factor(self, real_time_factor):
         """Change the real-time factor (from any thread; applied by the stepping thread)."""
@@ -121,6 +181,9 @@ class Driver:
             if self._end_reached():
                 self.stop.wait(0.05)
                 continue
+            if self.lockstep is not None and loop.running and not self._was_running:
+                self.lockstep.drain(self.stop)   # resumed: the answers to frozen states in
+            self._was_running = loop.running
             if scheduler.real_time_factor > 0.0:
                 if not sleep_until(scheduler.next_deadline(), spin=self.spin, max_sleep=0.05):
                     continue

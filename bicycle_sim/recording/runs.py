@@ -214,13 +214,16 @@ def _collect(messages, ns):
     torque_index = [rc.STATE_NAMES.index(n) for n in ('roll', 'rear_wheel', 'steer')]
     commands = {name: ([], []) for name in COMMAND_TOPICS}
     counts: Dict[str, int] = {}
+    # After a reset of the clock to 0 (reset_simulation) the stamps start again; the file's
+    # log times go on, and so do the run's times: the stamps plus the clock before the reset.
+    offset_ns = 0
     for m in messages:
         counts[m.topic] = counts.get(m.topic, 0) + 1
         rel = m.topic[len(ns) + 1:] if m.topic.startswith(ns + '/') else m.topic
         msg = m.message
         if rel == 'state':
             order = _state_order(msg, m.topic, counts[m.topic])
-            times_ns.append(ns_from_stamp(msg.header.stamp))
+            times_ns.append(ns_from_stamp(msg.header.stamp) + offset_ns)
             qs.append(np.asarray(msg.position)[order] * signs)
             us.append(np.asarray(msg.velocity)[order] * signs)
             if len(msg.effort) == len(msg.name):
@@ -233,7 +236,9 @@ def _collect(messages, ns):
         elif rel == 'fallen' and msg.data:
             fallen_ns.append(int(m.log_time))
         elif rel == EVENTS_TOPIC:
-            events.extend(_event(msg.data, m.log_time, len(times_ns), commands))
+            new = _event(msg.data, m.log_time, len(times_ns), commands)
+            offset_ns += sum(int(e.info.get('time_reset_from_ns', 0)) for e in new)
+            events.extend(new)
     time_ns = np.array(times_ns, dtype=np.int64)
     return dict(
         time=s_from_ns(time_ns), time_ns=time_ns,

@@ -104,6 +104,23 @@ def schedule_speeds(lowest, highest, step):
     return speeds
 
 
+def design_controller(p):
+    """The controller the node runs with settings ``p`` (name -> value, all of them).
+
+    ParameterError for a bad bicycle file, ValueError for bad settings.
+    """
+    weights = control.BrysonWeights(
+        roll=p['bryson_roll'], steer=p['bryson_steer'], roll_rate=p['bryson_roll_rate'],
+        steer_rate=p['bryson_steer_rate'], steer_torque=p['bryson_steer_torque'])
+    speeds = schedule_speeds(p['schedule_min_speed'], p['schedule_max_speed'],
+                             p['schedule_step'])
+    return control.controller_for(
+        sim=Simulator(resolve_bicycle(p['bicycle'])), target_speed=p['target_speed'],
+        weights=weights, speeds=speeds, speed_bandwidth=p['speed_bandwidth'],
+        max_steer_torque=p['max_steer_torque'],
+        max_rear_wheel_torque=p['max_rear_wheel_torque'])
+
+
 class BalanceControllerNode(Node):
     """The balance_controller node (see the module docstring for its interface)."""
 
@@ -111,19 +128,8 @@ class BalanceControllerNode(Node):
         super().__init__(NODE_NAME, **kwargs)
         p = declare_settings(self, SETTINGS)
         try:
-            path = resolve_bicycle(p['bicycle'])
-            weights = control.BrysonWeights(
-                roll=p['bryson_roll'], steer=p['bryson_steer'],
-                roll_rate=p['bryson_roll_rate'], steer_rate=p['bryson_steer_rate'],
-                steer_torque=p['bryson_steer_torque'])
-            speeds = schedule_speeds(p['schedule_min_speed'], p['schedule_max_speed'],
-                                     p['schedule_step'])
             start = time.perf_counter()
-            self._controller = control.controller_for(
-                sim=Simulator(path), target_speed=p['target_speed'], weights=weights,
-                speeds=speeds, speed_bandwidth=p['speed_bandwidth'],
-                max_steer_torque=p['max_steer_torque'],
-                max_rear_wheel_torque=p['max_rear_wheel_torque'])
+            self._controller = design_controller(p)
             design_time = time.perf_counter() - start
         except ParameterError as exc:
             raise StartupError(f'invalid bicycle file {p["bicycle"]!r}: {exc}') from None
@@ -157,7 +163,8 @@ class BalanceControllerNode(Node):
         schedule = self._controller.schedule
         gains = self._controller.speed_gains
         self.get_logger().info(
-            f'bicycle {path}: LQR steer gains at {len(schedule.speeds)} speeds '
+            f'bicycle {resolve_bicycle(p["bicycle"])}: LQR steer gains at '
+            f'{len(schedule.speeds)} speeds '
             f'{schedule.speeds[0]:g}..{schedule.speeds[-1]:g} m/s (designed in '
             f'{design_time:.2f} s), speed loop kp = {gains.kp:.3g} N m/(m/s), '
             f'ki = {gains.ki:.3g} N m/m; target_speed {p["target_speed"]:g} m/s')

@@ -140,7 +140,8 @@ class BicycleSimNode(Node):
         self._rate_hz = self._loop.rate_hz
         self._scheduler = FixedRateScheduler(1.0 / self._rate_hz, settings['real_time_factor'],
                                              max_lag=MAX_LAG)
-        self._lockstep = (Lockstep(settings['lockstep_timeout'], self._command_sources)
+        self._lockstep = (Lockstep(settings['lockstep_timeout'], self._command_sources,
+                                   self._on_lockstep_timeout)
                           if settings['lockstep'] else None)
         self._sources = (0.0, ())
         self._create_interfaces(settings)
@@ -320,6 +321,8 @@ class BicycleSimNode(Node):
 
     def _send_event(self, kind, info):
         """Publish (and record) a loop event as JSON on ``events`` (under the loop's lock)."""
+        if 'time_reset_from_ns' in info and self._out.recorder is not None:
+            self._out.recorder.restart_time(info['time_reset_from_ns'])
         self._out.send(topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})),
                        info['clock_ns'])
 
@@ -332,26 +335,7 @@ class BicycleSimNode(Node):
 
     def statistics(self):
         """Loop statistics (the diagnostics values) as a dict."""
-        s = self._scheduler.statistics.summary()
-        now = time.monotonic()
-        with self._loop.lock:
-            clock_ns, status, falls = self._loop.clock_ns, self._loop.status, self._loop.falls
-        return {
-            'state': status,
-            'sim_time': f'{s_from_ns(clock_ns):.6f}',
-            'wall_time': f'{now - self._wall_start:.6f}',
-            'real_time_factor_target': f'{self._scheduler.real_time_factor:g}',
-            'steps': s['ticks'],
-            'missed_deadlines': s['missed_deadlines'],
-            'resynchronisations': s['resynchronisations'],
-            'dropped_steps': s['dropped_ticks'],
-            'lateness_mean_us': f'{s["lateness_mean"] * 1e6:.1f}',
-            'lateness_p50_us': f'{s["lateness_p50"] * 1e6:.1f}',
-            'lateness_p99_us': f'{s["lateness_p99"] * 1e6:.1f}',
-            'lateness_max_us': f'{s["lateness_max"] * 1e6:.1f}',
-            'lag_us': f'{self._scheduler.lag() * 1e6:.1f}',
-            'falls': falls,
-        }
+        return self._driver.statistics(self._wall_start)
 
     def _publish_diagnostics(self):
         values = self.statistics()
@@ -422,12 +406,23 @@ class BicycleSimNode(Node):
             self._out.view.set_parameters(changes)
         if 'real_time_factor' in changes:
             self._driver.set_real_time_factor(changes['real_time_factor'])
+        if 'lockstep_timeout' in changes and self._lockstep is not None:
+            self._lockstep.timeout = float(changes['lockstep_timeout'])
+
+    def _on_lockstep_timeout(self, missing):
+        self.get_logger().warn(
+            f'lockstep: no answer on {", ".join(missing)} within lockstep_timeout '
+            f'{self._lockstep.timeout:g} s at clock {s_from_ns(self._loop.clock_ns):.3f} s '
+            f'({self._lockstep.timeouts} timeouts); stepping on',
+            throttle_duration_sec=_THROTTLE)
 
     def _command_sources(self):
-        """The command topics that have a publisher (lockstep waits for those), cached 0.5 s."""
+        """The command topics that have a publisher (lockstep waits for those); asked of the
+        graph at every publication while nothing moves, every 0.5 s of wall time while
+        running."""
         now = time.monotonic()
         checked, names = self._sources
-        if now - checked > 0.5:
+        if now - checked > 0.5 or not self._loop.running:
             names = tuple(name for name in topics.COMMAND_TOPICS if self.count_publishers(
                 self.resolve_topic_name(name)) > 0)
             self._sources = (now, names)

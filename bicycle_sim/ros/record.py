@@ -33,6 +33,9 @@ class RunRecorder:
     def __init__(self, path, sim, settings, source, clock_ns, specs, resolve,
                  flush_every_ns=None, on_error=None):
         self.names = {spec.name: resolve(spec.name) for spec in specs}
+        #: Added to the clock for the log times: the clocks before resets of the clock to 0,
+        #: so the file's log times never go backwards (:meth:`restart_time`).
+        self.offset_ns = 0
         settings = {k: v for k, v in settings.items() if k != 'record'}
         self.recorder = McapRecorder(path, run_metadata(sim, settings, source, clock_ns),
                                      flush_every_ns=flush_every_ns, on_error=on_error)
@@ -47,13 +50,17 @@ class RunRecorder:
 
     def write(self, topic, data, clock_ns):
         """Record serialised bytes on a topic of the table at the simulation clock [ns]."""
-        self.recorder.write(self.names[topic], data, clock_ns)
+        self.recorder.write(self.names[topic], data, clock_ns + self.offset_ns, clock_ns)
 
     def write_message(self, topic, msg, clock_ns):
         """Serialise msg and record it; return the bytes (to publish the same ones)."""
         data = serialize_message(msg)
-        self.recorder.write(self.names[topic], data, clock_ns)
+        self.write(topic, data, clock_ns)
         return data
+
+    def restart_time(self, from_ns):
+        """The clock restarts at 0 from ``from_ns``: later log times go on from there."""
+        self.offset_ns += int(from_ns)
 
     def message_count(self):
         """Messages written so far."""

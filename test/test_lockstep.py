@@ -1,0 +1,116 @@
+"""Lockstep: the node and the balance controller as one deterministic program over DDS.
+
+The node (``lockstep: true``, ``real_time_factor: 0.0``, ``duration: 5.0`` s of simulated
+time) waits after each 100 Hz publication for the controller's answer on every torque topic
+that has a publisher, then steps on.  Two runs record bit-identical state series (whatever the
+two processes' timing), equal to the in-process closed loop (a Simulator and the same
+controller, ``simulate_closed_loop`` with a 10 ms period) to 1e-12.
+"""
+
+import subprocess
+import sys
+
+from conftest import NodeProcess, ros_environment, RosContext, wait_until
+import numpy as np
+import pytest
+
+from bicycle_sim import load_run
+from bicycle_sim.control.closed_loop import simulate_closed_loop
+from bicycle_sim.dynamics.names import ROLL, STEER
+from bicycle_sim.dynamics.simulator import Simulator
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.interface import settings as st
+
+SPEED = 3.0
+DURATION = 5.0
+_runs = iter(range(1000))
+
+
+def _lockstep_run(directory):
+    """One recorded lockstep run of node + controller; returns the recording's path."""
+    from std_msgs.msg import Float64
+    from std_srvs.srv import SetBool
+    ns = f'/lockstep_{next(_runs)}'
+    path = directory / f'{ns[1:]}.mcap'
+    node = NodeProcess(directory / f'{ns[1:]}.log', ('lockstep', 'true'),
+                       ('real_time_factor', 0.0), ('start_paused', 'true'),
+                       ('initial_speed', SPEED), ('duration', DURATION), ('record', path),
+                       ros_args=('-r', f'__ns:={ns}'))
+    log = open(directory / f'{ns[1:]}_controller.log', 'wb')
+    controller = subprocess.Popen(
+        [sys.executable, '-m', 'bicycle_sim.ros.controller_node', '--ros-args', '-r',
+         f'__ns:={ns}', '-p', f'target_speed:={SPEED!r}'],
+        env=ros_environment(), stdout=log, stderr=subprocess.STDOUT)
+    probe = RosContext('lockstep_probe')
+    try:
+        answers = []
+        probe.node.create_subscription(Float64, f'{ns}/steer_torque',
+                                       lambda m: m.data != 0.0 and answers.append(m.data), 10)
+        pause = probe.node.create_client(SetBool, f'{ns}/pause')
+        wait_until(lambda: len(answers) > 5 and pause.service_is_ready(), 60.0,
+                   'the controller answering the paused simulator')
+        future = pause.call_async(SetBool.Request(data=False))
+        wait_until(future.done, 10.0, 'the pause service')
+        assert future.result().success
+        code = node.proc.wait(120.0)
+        assert code == 0, node.log()
+    finally:
+        probe.close()
+        node.stop()
+        controller.terminate()
+        controller.wait(10.0)
+        log.close()
+    assert 'lockstep' in node.log() and 'lockstep: no answer' not in node.log(), node.log()
+    return path
+
+
+@pytest.fixture(scope='module')
+def runs(tmp_path_factory):
+    directory = tmp_path_factory.mktemp('lockstep')
+    return [load_run(_lockstep_run(directory)) for _ in range(2)]
+
+
+def _resumed(run):
+    """Index of the last sample before the run resumed (the paused ones repeat it: how many
+    depends on wall time, the rest must not)."""
+    return int(np.flatnonzero(run.time_ns == run.time_ns[0])[-1])
+
+
+def test_two_lockstep_runs_are_bit_identical(runs):
+    first, second = (run for run in runs)
+    a, b = _resumed(first), _resumed(second)
+    assert len(first.time_ns) - a == len(second.time_ns) - b == 501   # 0 .. 5 s at 100 Hz
+    assert np.array_equal(first.time_ns[a:], second.time_ns[b:])
+    assert np.array_equal(first.q[a:], second.q[b:])
+    assert np.array_equal(first.u[a:], second.u[b:])
+    assert first.time_ns[-1] - first.time_ns[a] == int(DURATION * 1e9)   # exactly 5 s
+
+
+def test_lockstep_equals_the_in_process_closed_loop(runs):
+    from bicycle_sim.ros.controller_node import design_controller, SETTINGS
+    run = runs[0]
+    settings = dict(st.defaults(), initial_speed=SPEED)
+    sim = Simulator()
+    sim.reset(**{k: v for k, v in rc.initial_conditions_to_moore(
+        **{name: settings['initial_' + name] for name in st.INITIAL}).items()})
+    controller = design_controller(dict({s.name: s.default for s in SETTINGS},
+                                        target_speed=SPEED))
+    reference = simulate_closed_loop(sim, controller, DURATION, control_period=0.01)
+    assert not reference['fell']
+    # The run's states after resuming (the paused ones repeat the initial state).
+    start = _resumed(run)
+    roll, steer = run.q[start:, ROLL], run.q[start:, STEER]
+    n = len(reference['roll'])
+    assert n == 500 and len(roll) >= n
+    assert np.max(np.abs(roll[:n] - reference['roll'])) < 1e-12
+    assert np.max(np.abs(steer[:n] - reference['steer'])) < 1e-12
+    assert np.max(np.abs(roll)) > 1e-3      # the controller had work to do
+
+
+def test_lockstep_needs_real_time_factor_zero(tmp_path):
+    node = NodeProcess(tmp_path / 'node.log', ('lockstep', 'true'))
+    code = node.proc.wait(60.0)
+    node.stop()
+    assert code == 1
+    assert 'lockstep needs real_time_factor 0.0' in node.log()
+    assert 'Traceback' not in node.log()
