@@ -64,10 +64,11 @@ Services
     ``pause`` (std_srvs/SetBool)  true pauses, false resumes.  While paused (or stopped after a
         fall or a failed integration) messages keep coming at ``publish_rate_hz`` with the frozen
         stamp, and commands received then start their timeout at the frozen time.
+    simulation_interfaces (step_simulation, simulate_steps, reset_simulation, entity state...):
+        :mod:`bicycle_sim.ros.sim_control`.
 
-Parameters: see :data:`bicycle_sim.interface.settings.SETTINGS` (also
-``config/bicycle_sim.yaml``).  ``duration`` [s] stops the node after that much wall-clock time
-(0: run until SIGINT/SIGTERM), for ``DURATION=N make run``.
+Parameters: :data:`bicycle_sim.interface.settings.SETTINGS` (``config/bicycle_sim.yaml``);
+stepping (real time, as fast as possible, lockstep, ``duration``): :mod:`bicycle_sim.loop.driver`.
 """
 
 import json
@@ -95,6 +96,7 @@ from bicycle_sim.ros.messages import (BicycleMessages, diagnostic_array, message
 from bicycle_sim.ros.outputs import Outputs
 from bicycle_sim.ros.runner import run, StartupError
 from bicycle_sim.ros.settings import declare_settings, validation_result
+from bicycle_sim.ros.sim_control import SimulationControl
 
 NODE_NAME = 'bicycle_sim'
 #: Busy-wait this long [s] before each deadline after sleeping (trades CPU for lateness).
@@ -193,6 +195,10 @@ class BicycleSimNode(Node):
                     qos_profile(spec.qos))
         self.create_service(Trigger, 'reset', self._on_reset)
         self.create_service(SetBool, 'pause', self._on_pause)
+        self._control = SimulationControl(self, self._loop, self._messages.robot,
+                                          settings['frame_prefix'] + settings['frame_id'],
+                                          self.quit)
+        self._loop.on_steps_done = self._control.steps_done
         self.add_on_set_parameters_callback(self._validate_settings)
         self.add_post_set_parameters_callback(self._apply_settings)
 
