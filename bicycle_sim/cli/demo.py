@@ -4,8 +4,8 @@ Starts ``balance_controller`` (with ``--controller``) and ``bicycle_sim_node`` a
 processes over DDS, records the run to ``<record-dir>/<timestamp>.mcap``; with the controller
 the node starts paused (``start_paused``) and is resumed once the controller answers its state
 messages, so the ride is controlled from its first step.  When the node stops (after
-``--duration`` seconds, or on Ctrl-C) it stops the controller and prints the analysis summary
-of the recording.  Without ros2 launch this is the launch file.
+``--duration`` seconds of simulated time, or on Ctrl-C) it stops the controller and prints the
+analysis summary of the recording.  Without ros2 launch this is the launch file.
 """
 
 import argparse
@@ -90,7 +90,7 @@ def main(argv=None):
     parser = argparse.ArgumentParser(prog='bicycle_sim demo', description=__doc__.splitlines()[0])
     parser.add_argument('--duration', type=bounded_float(*SPECS['duration'].range, ' s'),
                         default=10.0,
-                        help='wall-clock seconds to run (0: until Ctrl-C) (10)')
+                        help='seconds of simulated time to run (0: until Ctrl-C) (10)')
     parser.add_argument('--speed', type=bounded_float(*SPECS['initial_speed'].range, ' m/s'),
                         default=4.6,
                         help='initial speed, and the controller target [m/s] (4.6)')
@@ -116,8 +116,8 @@ def main(argv=None):
         node = subprocess.Popen([
             _executable('bicycle_sim_node'), '--ros-args',
             '-p', f'record:={path}', '-p', f'initial_speed:={float(args.speed)!r}',
-            # With the controller the demo itself ends the ride, --duration after resuming.
-            '-p', f'duration:={0.0 if args.controller else float(args.duration)!r}',
+            # Simulated time: with the controller the paused start does not count.
+            '-p', f'duration:={float(args.duration)!r}',
             '-p', f'start_paused:={"true" if args.controller else "false"}',
             '-p', f'foxglove_port:={args.foxglove_port}'])
         procs.append(node)
@@ -126,11 +126,6 @@ def main(argv=None):
                 print('bicycle_sim demo: error: the controller did not answer the simulator '
                       f'within {CONTROLLER_TIMEOUT:g} s', file=sys.stderr)
                 return 1
-            if args.controller and args.duration > 0:
-                try:
-                    node.wait(args.duration)
-                except subprocess.TimeoutExpired:
-                    _stop(node)
             node.wait()
         except KeyboardInterrupt:   # Ctrl-C reaches the children too; wait for them
             node.wait()
