@@ -1,0 +1,116 @@
+"""Benchmark: the node and the balance controller in lockstep, against the node alone.
+
+Both runs are the installed node at ``real_time_factor`` 0 with recording at 100 Hz for
+``--duration`` seconds of simulated time (default 20), started paused and resumed once the
+run is ready, timed from the resume to the node's exit (wall clock):
+
+1. baseline: the node alone, as fast as possible (nothing to wait for);
+2. lockstep: ``lockstep: true`` with ``balance_controller`` at 3 m/s in its own process; each
+   100 Hz publication waits for the controller's two torque answers over DDS.
+
+Prints simulated seconds per wall second of each, and their ratio (the price of the DDS round
+trip per control period).  Usage: ``python benchmarks/bench_lockstep.py [--duration 20]
+[--json out]``.
+"""
+
+import argparse
+import json
+import os
+from pathlib import Path
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import SingleThreadedExecutor
+from rclpy.signals import SignalHandlerOptions
+from std_msgs.msg import Float64
+from std_srvs.srv import SetBool
+
+DOMAIN_ID = 1 + (os.getpid() + 91) % 200
+SPEED = 3.0
+
+
+def _executable(name):
+    path = shutil.which(name, path=str(Path(sys.prefix) / 'bin')) or shutil.which(name)
+    if path is None:
+        sys.exit(f'{name} is not installed (pip install -e .)')
+    return path
+
+
+def _spin_until(executor, predicate, timeout):
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        if time.monotonic() > deadline:
+            raise SystemExit('timed out waiting for the run to be ready')
+        executor.spin_once(timeout_sec=0.05)
+
+
+def run(duration, lockstep, directory, env):
+    """Simulated seconds per wall second of one run (resume to exit)."""
+    ns = f'/bench_{"lockstep" if lockstep else "alone"}'
+    node = subprocess.Popen(
+        [_executable('bicycle_sim_node'), '--ros-args', '-r', f'__ns:={ns}',
+         '-p', 'real_time_factor:=0.0', '-p', 'start_paused:=true',
+         '-p', f'initial_speed:={SPEED!r}', '-p', f'duration:={float(duration)!r}',
+         '-p', f'record:={directory}/{ns[1:]}.mcap', '-p', f'lockstep:={str(lockstep).lower()}'],
+        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    procs = [node]
+    if lockstep:
+        procs.append(subprocess.Popen(
+            [_executable('balance_controller'), '--ros-args', '-r', f'__ns:={ns}',
+             '-p', f'target_speed:={SPEED!r}'],
+            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    context = Context()
+    rclpy.init(context=context, domain_id=DOMAIN_ID,
+               signal_handler_options=SignalHandlerOptions.NO)
+    try:
+        probe = rclpy.create_node('bench_lockstep_probe', context=context)
+        executor = SingleThreadedExecutor(context=context)
+        executor.add_node(probe)
+        answers = []
+        probe.create_subscription(Float64, f'{ns}/steer_torque', answers.append, 10)
+        pause = probe.create_client(SetBool, f'{ns}/pause')
+        _spin_until(executor, lambda: pause.service_is_ready()
+                    and (len(answers) > 5 or not lockstep), 120.0)
+        future = pause.call_async(SetBool.Request(data=False))
+        start = time.monotonic()
+        _spin_until(executor, future.done, 30.0)
+        code = node.wait(600.0)
+        wall = time.monotonic() - start
+    finally:
+        rclpy.try_shutdown(context=context)
+        for proc in procs:
+            if proc.poll() is None:
+                proc.terminate()
+                proc.wait(10.0)
+    if code != 0:
+        raise SystemExit(f'the node exited with status {code}')
+    return duration / wall
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument('--duration', type=float, default=20.0, help='simulated s (20)')
+    parser.add_argument('--json', help='write the figures to this file')
+    args = parser.parse_args(argv)
+    env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN_ID),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST')
+    with tempfile.TemporaryDirectory() as directory:
+        alone = run(args.duration, False, directory, env)
+        lockstep = run(args.duration, True, directory, env)
+    print(f'node alone, real_time_factor 0, recording at 100 Hz: {alone:6.1f} x real time '
+          '(baseline)')
+    print(f'node + balance_controller in lockstep:              {lockstep:6.1f} x real time '
+          f'({lockstep / alone:.2f} of the baseline)')
+    if args.json:
+        Path(args.json).write_text(json.dumps({'alone_rtf': alone, 'lockstep_rtf': lockstep}))
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
