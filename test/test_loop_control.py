@@ -53,7 +53,7 @@ def test_granted_steps_are_exactly_the_simulators(loop):
 
 
 def test_a_grant_is_refused_unless_paused_and_upright(loop):
-    with pytest.raises(ValueError, match='not paused'):
+    with pytest.raises(ValueError, match='playing'):
         loop.grant(10)
     loop.pause(True)
     with pytest.raises(ValueError, match='at least 1'):

@@ -240,13 +240,12 @@ class SimulationLoop:
             if n < 1:
                 raise ValueError(f'steps must be at least 1, got {n}')
             if not self.paused:
-                raise ValueError('the simulation is not paused (steps are taken only when '
-                                 'paused)')
+                raise ValueError('the simulation is playing: steps are taken only when paused')
             if self.fallen or self.diverged:
                 raise ValueError(f'the bicycle has {self.status}: reset it first')
             if self.granting:
                 raise ValueError(f'{self.granted} steps of an earlier request are still to '
-                                 'be taken')
+                                 'be taken: wait for them or cancel them')
             self.granted, self.granted_taken, self.phase = n, 0, 0
             self._grant_cancelled = False
 

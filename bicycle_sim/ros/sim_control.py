@@ -136,20 +136,8 @@ class SimulationControl:
         """Grant ``steps``: return (the _Grant, None) or (None, the refusal Result)."""
         loop = self._loop
         with loop.lock:
-            why = None
-            if steps < 1:
-                why = 'steps must be at least 1'
-            elif self._quitting:
-                why = 'the simulator is quitting'
-            elif not loop.paused:
-                why = ('the simulation is playing: steps are taken only when paused '
-                       '(set_simulation_state STATE_PAUSED first)')
-            elif loop.fallen or loop.diverged:
-                why = f'the bicycle has {loop.status}: reset_simulation first'
-            elif loop.granting:
-                why = (f'{loop.granted} steps of an earlier request are still to be taken: '
-                       'wait for them or cancel them')
-            if why is None:
+            why = 'the simulator is quitting' if self._quitting else None
+            if why is None:   # the loop refuses steps unless paused, upright and idle
                 grant = _Grant(steps, owner)
                 try:
                     loop.grant(steps)
