@@ -5,11 +5,9 @@
 prints the XML, or writes it to FILE.
 """
 
-import argparse
 import sys
 
-from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    run_verb)
+from bicycle_sim.cli.common import add_bicycle_argument, add_force_argument, check_output
 
 
 def urdf_text(bicycle=None, base_link='base_link'):
@@ -45,15 +43,3 @@ def add_parser(subparsers):
     add_force_argument(urdf)
     urdf.set_defaults(func=run)
     return urdf
-
-
-def main(argv=None):
-    """Run ``bicycle_sim urdf`` with the arguments ``argv`` (after ``urdf``); return the status."""
-    parser = argparse.ArgumentParser(prog='bicycle_sim')
-    add_parser(parser.add_subparsers(dest='command', required=True))
-    args = parser.parse_args(['urdf'] + list(sys.argv[1:] if argv is None else argv))
-    return run_verb('urdf', args.func, args)
-
-
-if __name__ == '__main__':
-    sys.exit(main())
