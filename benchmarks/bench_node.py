@@ -18,9 +18,19 @@ Two runs of the installed executable, each observed over DDS by a small probe no
    included), from ``/clock`` and the node's diagnostics.
 3. real time again with ``record`` on, for ``--record-duration`` seconds: the recording's
    cost, as the change in CPU share and step lateness against run 1.
+4. throughput as fast as possible with recording, ``--throughput-duration`` simulated seconds
+   (default 20; 0 skips) at 1 kHz steps / 100 Hz publications, best of ``--repeats``:
+   - the node (``real_time_factor`` 0, ``record``), simulated seconds per wall second from
+     the loop statistics it logs at the end (sim_time / wall_time);
+   - ``bicycle_sim simulate`` in process (``simulate_to_mcap``), and the same run with the
+     state messages built as message objects and serialised by rclpy (the path before the
+     CDR templates) as its baseline;
+   - the upper bound: ``Simulator.step`` alone, 10 steps a call; and the message building of
+     one publication, templates against objects + rclpy.
 
 Usage: ``python benchmarks/bench_node.py [--duration 60] [--afap-duration 10]
-[--record-duration 30] [--json out]``.
+[--record-duration 30] [--throughput-duration 20] [--repeats 3] [--only-throughput]
+[--json out]``.
 """
 
 import argparse
@@ -153,6 +163,110 @@ def run_node(probe, duration, params, log_path):
     return result
 
 
+def node_afap(duration, log_path, record):
+    """Run the node as fast as possible for ``duration`` simulated seconds (it stops itself);
+    return its simulated seconds per wall second (its final loop statistics)."""
+    env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN_ID),
+               ROS_AUTOMATIC_DISCOVERY_RANGE='LOCALHOST', PYTHONUNBUFFERED='1')
+    cmd = [node_executable(), '--ros-args', '-p', 'real_time_factor:=0.0',
+           '-p', f'duration:={duration}']
+    if record is not None:
+        cmd += ['-p', f'record:={record}']
+    with open(log_path, 'wb') as log:
+        subprocess.run(cmd, env=env, stdout=log, stderr=subprocess.STDOUT, timeout=300,
+                       check=False)
+    text = Path(log_path).read_text(errors='replace')
+    summary = re.search(r'loop statistics: (.*?)(;|$)', text, re.M)
+    if summary is None:
+        sys.exit(f'the node did not log its loop statistics:\n{text}')
+    values = dict(item.split('=', 1) for item in summary.group(1).split(', '))
+    return float(values['sim_time']) / float(values['wall_time'])
+
+
+def _object_path_update(self, snap):
+    """BicycleMessages.update as before the templates: objects, serialised by rclpy."""
+    from rclpy.serialization import serialize_message
+    return {topic: serialize_message(msg)
+            for topic, msg in self.update_messages(snap).items()}
+
+
+def headless_rate(duration, path, object_path=False):
+    """Simulated seconds per wall second of simulate_to_mcap (in this process)."""
+    from bicycle_sim.ros import headless, messages
+    fast = messages.BicycleMessages.update
+    if object_path:
+        messages.BicycleMessages.update = _object_path_update
+    try:
+        if path.exists():
+            path.unlink()
+        start = time.perf_counter()
+        headless.simulate_to_mcap(path, duration, progress=False)
+        return duration / (time.perf_counter() - start)
+    finally:
+        messages.BicycleMessages.update = fast
+
+
+def step_rate(duration):
+    """Simulated seconds per wall second of Simulator.step(10) alone (the upper bound)."""
+    from bicycle_sim.dynamics.simulator import Simulator
+    sim = Simulator()
+    sim.reset(speed=4.6, roll_rate=0.5)
+    calls = int(round(duration * 100))
+    start = time.perf_counter()
+    for _ in range(calls):
+        sim.step(10)
+    return duration / (time.perf_counter() - start)
+
+
+def publication_cost(count=2000):
+    """Wall time [us] of building one publication's state messages: (templates, objects)."""
+    from bicycle_sim.dynamics.simulator import Simulator
+    from bicycle_sim.ros.messages import BicycleMessages, Snapshot
+    sim = Simulator()
+    messages = BicycleMessages(sim)
+    sim.reset(speed=4.6, roll=0.05, roll_rate=0.5)
+    sim.step(300)
+    out = []
+    for update in (messages.update, lambda snap: _object_path_update(messages, snap)):
+        start = time.perf_counter()
+        for i in range(count):
+            update(Snapshot(sim, i))
+        out.append((time.perf_counter() - start) / count * 1e6)
+    return tuple(out)
+
+
+def throughput(duration, repeats, tmp):
+    """Measurement 4 (see the module docstring): a dict of rates, best of ``repeats``."""
+    tmp = Path(tmp)
+    node = [node_afap(duration, tmp / 'afap_record.log', tmp / f'afap{i}.mcap')
+            for i in range(repeats)]
+    node_bare = [node_afap(duration, tmp / 'afap_bare.log', None) for _ in range(repeats)]
+    fast = [headless_rate(duration, tmp / 'headless.mcap') for _ in range(repeats)]
+    objects = [headless_rate(duration, tmp / 'headless.mcap', True) for _ in range(repeats)]
+    steps = [step_rate(duration) for _ in range(repeats)]
+    costs = [publication_cost() for _ in range(repeats)]
+    return {'node_record': max(node), 'node_no_record': max(node_bare),
+            'headless': max(fast), 'headless_object_path': max(objects),
+            'step_only': max(steps), 'publication_us_templates': min(c[0] for c in costs),
+            'publication_us_objects': min(c[1] for c in costs), 'duration_s': duration,
+            'repeats': repeats}
+
+
+def print_throughput(t):
+    print(f'as fast as possible, {t["duration_s"]:g} s simulated, best of {t["repeats"]} '
+          '(simulated s per wall s)')
+    rows = (('node, recording at 100 Hz', t['node_record'], '(target >= 100)'),
+            ('node, not recording', t['node_no_record'], ''),
+            ('simulate_to_mcap (headless)', t['headless'], ''),
+            ('  baseline: message objects + rclpy', t['headless_object_path'], ''),
+            ('  upper bound: Simulator.step(10) alone', t['step_only'], ''))
+    for label, value, note in rows:
+        print(f'  {label:<44}{value:>10.1f}   {note}')
+    print(f'  {"state messages of one publication [us]":<44}'
+          f'{t["publication_us_templates"]:>10.1f}   (objects + rclpy: '
+          f'{t["publication_us_objects"]:.1f})')
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--duration', type=float, default=60.0,
@@ -164,10 +278,26 @@ def main(argv=None):
                         help='publish_rate_hz (default 100)')
     parser.add_argument('--record-duration', type=float, default=30.0,
                         help='real time with recording [s] (default 30; 0 skips)')
+    parser.add_argument('--throughput-duration', type=float, default=20.0,
+                        help='as fast as possible with recording [s simulated] (default 20; '
+                        '0 skips)')
+    parser.add_argument('--repeats', type=int, default=3,
+                        help='repeats of the throughput measurements (default 3, best kept)')
+    parser.add_argument('--only-throughput', action='store_true',
+                        help='measure the throughput only (no real-time runs)')
     parser.add_argument('--json', type=Path, help='also write the results to this file')
     args = parser.parse_args(argv)
-    if args.duration <= 2 * WINDOW:
+    if args.duration <= 2 * WINDOW and not args.only_throughput:
         parser.error(f'--duration must exceed {2 * WINDOW:g} s')
+    if args.only_throughput:
+        with tempfile.TemporaryDirectory() as tmp:
+            results = {'throughput': throughput(args.throughput_duration or 20.0,
+                                                args.repeats, tmp)}
+        print()
+        print_throughput(results['throughput'])
+        if args.json:
+            args.json.write_text(json.dumps(results, indent=2))
+        return 0
 
     probe = Probe()
     results = {}
@@ -192,6 +322,9 @@ def main(argv=None):
                     {**base, 'real_time_factor': 1.0, 'record': str(Path(tmp) / 'run.mcap')},
                     Path(tmp) / 'rec.log')
                 results['recording']['file_bytes'] = (Path(tmp) / 'run.mcap').stat().st_size
+            if args.throughput_duration > 0:
+                print(f'throughput: {args.throughput_duration:g} s simulated ...', flush=True)
+                results['throughput'] = throughput(args.throughput_duration, args.repeats, tmp)
     finally:
         probe.close()
 
@@ -228,6 +361,8 @@ def main(argv=None):
         print(f'{"  drift of sim time vs wall [ms]":<40}{rec["drift_ms"]:>14.3f}')
         print(f'{"  file size [MB/min]":<40}'
               f'{rec["file_bytes"] / 1e6 / rec["wall_s"] * 60:>14.2f}')
+    if 'throughput' in results:
+        print_throughput(results['throughput'])
     if args.json:
         args.json.write_text(json.dumps(results, indent=2))
     return 0

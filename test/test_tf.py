@@ -13,15 +13,23 @@ import pytest
 
 pytest.importorskip('tf2_msgs.msg', reason='tf2_msgs is not installed (make setup builds it)')
 
+from rclpy.serialization import deserialize_message  # noqa: E402
+
 from bicycle_sim.dynamics.simulator import Simulator  # noqa: E402
-from bicycle_sim.interface import conventions as rc  # noqa: E402
+from bicycle_sim.interface import conventions as rc, topics  # noqa: E402
 from bicycle_sim.interface.robot import RobotModel  # noqa: E402
 from bicycle_sim.recording import read_mcap  # noqa: E402
 from bicycle_sim.ros.headless import simulate_to_mcap  # noqa: E402
-from bicycle_sim.ros.messages import BicycleMessages, Snapshot  # noqa: E402
+from bicycle_sim.ros.messages import BicycleMessages, message_class, Snapshot  # noqa: E402
 
 TOL = 1e-12
 PREFIX = 'bike1/'
+
+
+def published(messages, snap):
+    """The state messages as the node publishes them: update()'s bytes, deserialised."""
+    return {topic: deserialize_message(data, message_class(topics.topic(topic).type))
+            for topic, data in messages.update(snap).items()}
 
 
 @pytest.fixture(scope='module')
@@ -34,7 +42,7 @@ def moving():
               x=1.5, y=-2.0)
     sim.step(300)
     assert abs(sim.q[4] - pitch0) > 1e-3 and abs(sim.q[6]) > 0.05   # pitched, steered
-    return sim, pitch0, messages.update(Snapshot(sim, 123_456_789)), messages
+    return sim, pitch0, published(messages, Snapshot(sim, 123_456_789)), messages
 
 
 def _matrix(transform):
@@ -126,7 +134,7 @@ def test_static_transforms_and_description_are_stamped_and_fixed(moving):
 def test_base_frame_id_renames_the_root_link():
     sim = Simulator()
     messages = BicycleMessages(sim, 'world', 'rear_frame')
-    out = messages.update(Snapshot(sim, 0))
+    out = published(messages, Snapshot(sim, 0))
     frames = {(tr.header.frame_id, tr.child_frame_id) for tr in out['/tf'].transforms}
     assert ('world', 'rear_frame') in frames and ('rear_frame', 'rear_wheel') in frames
     assert '<link name="rear_frame"' in messages.robot_description.data

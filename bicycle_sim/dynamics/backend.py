@@ -111,10 +111,10 @@ class CompiledBackend:
         return res
 
     def geometry(self, q):
-        P, R = np.empty(21), np.empty(36)
-        self._lib.bs_geometry(self._p.ctypes.data, q.ctypes.data, P.ctypes.data,
-                              R.ctypes.data)
-        return P, R
+        out = np.empty(57)   # the points (21) and the rotations (36), one buffer
+        address = out.ctypes.data
+        self._lib.bs_geometry(self._p_ptr, q.ctypes.data, address, address + 21 * 8)
+        return out[:21], out[21:]
 
     def repeat(self, what, y, T, n):
         """Benchmark helper: evaluate n times the expressions (0) or the derivative (1)."""

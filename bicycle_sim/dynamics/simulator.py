@@ -47,6 +47,16 @@ def _finite(name, value, bound=None, unit=''):
     return value
 
 
+def points_of(P):
+    """{point name: position} of the points array of :meth:`Simulator.geometry`."""
+    return dict(zip(POINT_NAMES, P))
+
+
+def body_poses_of(P, R):
+    """{body: (mass centre, rotation)} of the arrays of :meth:`Simulator.geometry`."""
+    return {b: (P[_BODY_POINT[b]], R[_BODY_FRAME[b]]) for b in BODY_NAMES}
+
+
 class Simulator:
     """Fixed-step simulation of the Carvallo-Whipple bicycle with exact constraints.
 
@@ -383,8 +393,7 @@ class Simulator:
 
     def points(self):
         """Positions [m] in N (z down) of the named points (:data:`POINT_NAMES`)."""
-        P, _ = self._backend.geometry(self._q)
-        return dict(zip(POINT_NAMES, P.reshape(len(POINT_NAMES), 3)))
+        return points_of(self.geometry()[0])
 
     def body_poses(self):
         """Return {body: (mass centre [m] in N, rotation matrix N <- body frame)}.
@@ -392,9 +401,13 @@ class Simulator:
         The rotation matrix's columns are the body frame's unit vectors in N components
         (C for the rear frame, D rear wheel, E front frame, F front wheel).
         """
+        return body_poses_of(*self.geometry())
+
+    def geometry(self):
+        """(points (7, 3), rotations (4, 3, 3)): :meth:`points` and :meth:`body_poses` as
+        arrays (rows in :data:`POINT_NAMES`, :data:`BODY_NAMES` order) from one evaluation."""
         P, R = self._backend.geometry(self._q)
-        P, R = P.reshape(len(POINT_NAMES), 3), R.reshape(len(BODY_NAMES), 3, 3)
-        return {b: (P[_BODY_POINT[b]], R[_BODY_FRAME[b]]) for b in BODY_NAMES}
+        return P.reshape(len(POINT_NAMES), 3), R.reshape(len(BODY_NAMES), 3, 3)
 
     def eigenvalues(self, speed):
         """Eigenvalues of the upright roll-steer dynamics at the given speed [m/s].

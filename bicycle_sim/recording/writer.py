@@ -19,7 +19,9 @@ Writing (:class:`McapRecorder`) follows rosbag2's MCAP storage plugin (Jazzy):
   (``serialized_metadata``: the bag's metadata.yaml text) that lets ``ros2 bag info`` and
   ``ros2 bag play`` take the bare file.
 
-Writes go through a queue to a writer thread, so recording costs the caller only a queue put.
+Writes go through a queue to a writer thread, so recording costs the caller only a queue put;
+the writer thread takes what is queued in batches and adds them with
+:func:`bicycle_sim.recording.chunk_messages.message_adder` (mcap's records, fast).
 A write that fails (disk full, file size limit) makes the recorder *failed*: the first failure
 calls ``on_error`` once (from the writer thread), every later message is dropped, the file keeps
 the chunks flushed before the failure (readable; no summary is attempted), and :meth:`close`
@@ -36,11 +38,17 @@ import time
 from typing import Dict, NamedTuple, Optional
 
 from bicycle_sim.errors import RecordingError
+from bicycle_sim.recording.chunk_messages import message_adder
 from bicycle_sim.recording.definitions import message_definition, type_hash
 
 ROSBAG2_VERSION = 9
 #: Bytes of messages after which the chunk in progress is finished.
 CHUNK_SIZE = 4 * 1024 * 1024
+#: Most messages the writer thread takes from the queue at once.
+BATCH = 1000
+#: After a batch the writer thread sleeps this long [s] (wall clock) before it looks again:
+#: a fast caller's messages gather meanwhile, instead of each waking the thread.
+PAUSE = 0.0005
 
 
 # --------------------------------------------------------------------------------------------
@@ -117,6 +125,7 @@ class McapRecorder:
         # Chunks are finished here (CHUNK_SIZE, flushes), so the count on disk is known.
         self._writer = Writer(self._file, compression=comp, chunk_size=2 ** 62,
                               enable_data_crcs=True)
+        self._add_messages = message_adder(self._writer)
         self._topics: Dict[str, Topic] = {}
         self._schemas: Dict[str, int] = {}
         self._counts: Dict[str, int] = {}
@@ -178,13 +187,16 @@ class McapRecorder:
         if self._error is not None:
             return
         log_time = int(log_time_ns)
-        self._queue.put((topic, bytes(data), log_time,
-                         int(log_time if publish_time_ns is None else publish_time_ns)))
+        self._queue.put((topic, data if data.__class__ is bytes else bytes(data), log_time,
+                         log_time if publish_time_ns is None else int(publish_time_ns)))
         if self._flush_every is not None:
             self._wait_flushed(log_time - self._flush_every)
 
     def _wait_flushed(self, log_time):
         """Wait until everything queued before log_time is on disk (or the recorder failed)."""
+        flushed = self._flushed_log
+        if flushed is not None and flushed >= log_time:
+            return   # nothing to wait for (it only grows): no lock
         with self._flushed:
             if self._flushed_log is None:   # the first message: nothing older to wait for
                 self._flushed_log = log_time + self._flush_every
@@ -220,22 +232,38 @@ class McapRecorder:
         last_flush = self._clock()
         while True:
             timeout = max(0.0, self._flush_period - (self._clock() - last_flush))
-            try:
-                item = self._queue.get(timeout=timeout)
-            except queue.Empty:
-                item = ()
-            if item is None:
+            items = self._take(timeout)
+            done = None in items
+            if done:
+                items = items[:items.index(None)]
+            if self._error is None:
+                try:
+                    if items:
+                        self._add_all(items)
+                    if self._clock() - last_flush >= self._flush_period:
+                        self._flush()
+                        last_flush = self._clock()
+                except Exception as exc:   # noqa: B902 - disk full, size limit, ...
+                    self._fail(exc)
+            # else failed: drain the queue, write nothing more
+            if done:
                 return
-            if self._error is not None:
-                continue   # failed: drain the queue, write nothing more
-            try:
-                if item:
-                    self._add(*item)
-                if self._clock() - last_flush >= self._flush_period:
-                    self._flush()
-                    last_flush = self._clock()
-            except Exception as exc:   # noqa: B902 - disk full, size limit, ...
-                self._fail(exc)
+            if items:
+                time.sleep(PAUSE)
+
+    def _take(self, timeout):
+        """What is queued (waiting at most ``timeout`` [s] for the first), up to BATCH."""
+        get = self._queue.get_nowait
+        try:
+            items = [self._queue.get(timeout=timeout)]
+        except queue.Empty:
+            return []
+        try:
+            while len(items) < BATCH and items[-1] is not None:
+                items.append(get())
+        except queue.Empty:
+            pass
+        return items
 
     def _fail(self, exc):
         if self._error is not None:
@@ -265,23 +293,41 @@ class McapRecorder:
                 self._flushed_log = max(self._flushed_log or log_time, log_time)
                 self._flushed.notify_all()
 
-    def _add(self, topic, data, log_time, publish_time):
-        if self._flush_every is not None:
-            if self._boundary is not None and log_time >= self._boundary:
-                self._flush(log_time)
-            if self._boundary is None or log_time >= self._boundary:
-                self._boundary = (log_time // self._flush_every + 1) * self._flush_every
+    def _add_all(self, items):
+        """Add queued (topic, data, log time, publish time) in order; finish the chunk at the
+        flush boundaries of log time and at CHUNK_SIZE."""
+        every, start = self._flush_every, 0
+        size = self._unflushed
+        for i, (_, data, log_time, _) in enumerate(items):
+            if every is not None and (self._boundary is None or log_time >= self._boundary):
+                if self._boundary is not None:
+                    self._add_messages_of(items[start:i])
+                    start = i
+                    self._flush(log_time)
+                    size = 0
+                self._boundary = (log_time // every + 1) * every
+            size += len(data)
+            if size >= CHUNK_SIZE:
+                self._add_messages_of(items[start:i + 1])
+                start = i + 1
+                self._flush()
+                size = 0
+        self._add_messages_of(items[start:])
+
+    def _add_messages_of(self, items):
+        if not items:
+            return
         with self._lock:
-            t = self._topics[topic]
-            self._counts[topic] += 1
-            self._writer.add_message(channel_id=t.channel_id, log_time=log_time,
-                                     publish_time=publish_time, sequence=self._counts[topic],
-                                     data=data)
-            self._unflushed += len(data)
-            self._first = log_time if self._first is None else min(self._first, log_time)
-            self._last = log_time if self._last is None else max(self._last, log_time)
-        if self._unflushed >= CHUNK_SIZE:
-            self._flush()
+            topics, counts = self._topics, self._counts
+            batch = []
+            for topic, data, log_time, publish_time in items:
+                count = counts[topic] = counts[topic] + 1
+                batch.append((topics[topic].channel_id, count, log_time, publish_time, data))
+            self._add_messages(batch)
+            self._unflushed += sum(len(item[1]) for item in items)
+            low, high = min(item[2] for item in items), max(item[2] for item in items)
+            self._first = low if self._first is None else min(self._first, low)
+            self._last = high if self._last is None else max(self._last, high)
 
     @property
     def message_counts(self):

@@ -122,9 +122,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
         if recorded_at[0] == loop.clock_ns:
             return
         recorded_at[0] = loop.clock_ns
-        snap = Snapshot(sim, loop.clock_ns)
-        for topic, msg in messages.update(snap).items():
-            recorder.write_message(topic, msg, snap.clock_ns)
+        for topic, data in messages.update(Snapshot(sim, loop.clock_ns)).items():
+            recorder.write(topic, data, loop.clock_ns)
 
     def record_end(*_):
         record_state()

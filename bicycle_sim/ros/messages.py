@@ -21,11 +21,14 @@ from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
+from bicycle_sim.dynamics.simulator import body_poses_of, points_of
 from bicycle_sim.errors import RecordingError
 from bicycle_sim.interface import conventions as rc
 from bicycle_sim.interface.robot import RobotModel
+from bicycle_sim.interface.state_values import StateValues
 from bicycle_sim.interface.topics import STATE_TOPICS, STATIC_TOPICS
 from bicycle_sim.loop.clock import stamp_from_ns
+from bicycle_sim.ros.cdr import CdrTemplate
 
 
 def stamp(clock_ns):
@@ -70,18 +73,32 @@ def diagnostic_array(name, hardware_id, values, clock_ns, recording_error=None):
 
 
 class Snapshot:
-    """What the messages need from the simulator at one instant."""
+    """What the messages need from the simulator at one instant (one geometry evaluation)."""
 
-    __slots__ = ('clock_ns', 'q', 'u', 'torques', 'points', 'bodies')
+    __slots__ = ('clock_ns', 'q', 'u', 'torques', 'geometry')
 
     def __init__(self, sim, clock_ns):
         self.clock_ns = clock_ns
         self.q, self.u, self.torques = sim.q, sim.u, sim.torques
-        self.points, self.bodies = sim.points(), sim.body_poses()
+        #: ``Simulator.geometry()``: the points (7, 3) and the body rotations (4, 3, 3).
+        self.geometry = sim.geometry()
+
+    @property
+    def points(self):
+        """``Simulator.points()`` at the snapshot."""
+        return points_of(self.geometry[0])
+
+    @property
+    def bodies(self):
+        """``Simulator.body_poses()`` at the snapshot."""
+        return body_poses_of(*self.geometry)
 
 
 class BicycleMessages:
-    """Pre-built messages (structure fixed at construction), filled by :meth:`update`."""
+    """The state messages of a bicycle: :meth:`update` gives their CDR bytes (filled into
+    templates, :mod:`bicycle_sim.ros.cdr`, with the numbers of
+    :class:`bicycle_sim.interface.state_values.StateValues`), :meth:`update_messages` the
+    message objects (pre-built, structure fixed at construction) with the same contents."""
 
     def __init__(self, sim, frame_id='odom', base_frame_id='base_link', frame_prefix=''):
         """``sim`` must be upright and steered straight: its pitch is the base_link offset."""
@@ -127,7 +144,11 @@ class BicycleMessages:
             m.color.r, m.color.g, m.color.b, m.color.a = rgba
             m.pose.orientation.w = 1.0
             self.markers.markers.append(m)
-        self.clock = Clock()
+        #: The /clock payload of the last update: bytes after :meth:`update`, the message
+        #: after :meth:`update_messages`.
+        self.clock = self._clock = Clock()
+        self._values = StateValues(self.robot, self._d2)
+        self._templates = _templates(self.update_messages(Snapshot(sim, 0)), self._clock)
 
     def static(self, clock_ns):
         """The latched messages ({topic: message}: robot_description, /tf_static) at clock_ns."""
@@ -137,6 +158,21 @@ class BicycleMessages:
         return dict(zip(STATIC_TOPICS, (self.robot_description, self.tf_static)))
 
     def update(self, snap):
+        """The state topics' CDR bytes at a :class:`Snapshot`: {relative topic: bytes}, the
+        bytes of the messages :meth:`update_messages` fills (and :attr:`clock`'s)."""
+        stamp = stamp_from_ns(snap.clock_ns)
+        joints, state, base, twist, markers, lengths, transforms = self._values.compute(
+            snap.q, snap.u, snap.torques, *snap.geometry)
+        t = self._templates
+        self.clock = t['/clock'].pack(stamp)
+        return {'joint_states': t['joint_states'].pack(stamp, joints),
+                'state': t['state'].pack(stamp, state),
+                'pose': t['pose'].pack(stamp, base),
+                'odom': t['odom'].pack(stamp, base, twist),
+                'markers': t['markers'].pack(stamp, markers, lengths),
+                '/tf': t['/tf'].pack(stamp, base, transforms)}
+
+    def update_messages(self, snap):
         """Fill the messages from a :class:`Snapshot`; return {relative topic: message}."""
         q, u, torques, points, bodies = snap.q, snap.u, snap.torques, snap.points, snap.bodies
         t = stamp(snap.clock_ns)
@@ -192,8 +228,55 @@ class BicycleMessages:
             marker.scale.z = max(length, 1e-3)
         for index, body in enumerate(('rear_frame', 'front_frame', 'rear_wheel', 'front_wheel')):
             _set_pose(markers[7 + index].pose, rc.position_to_ros(bodies[body][0]), None)
-        self.clock.clock = t
+        self._clock.clock = t
+        self.clock = self._clock
         return dict(zip(STATE_TOPICS, (joints, state, self.pose, odom, self.markers, self.tf)))
+
+
+_STAMP = (('header.stamp.sec', 0, 0), ('header.stamp.nanosec', 0, 1))
+_POSE = ('position.x', 'position.y', 'position.z', 'orientation.x', 'orientation.y',
+         'orientation.z', 'orientation.w')
+_TRANSFORM = ('translation.x', 'translation.y', 'translation.z', 'rotation.x', 'rotation.y',
+              'rotation.z', 'rotation.w')
+
+
+def _stamped(prefix, group, start, fields):
+    """Slots: the header stamp at ``prefix``, then ``fields`` from ``group[start:]``."""
+    return ([(prefix + path, g, i) for path, g, i in _STAMP]
+            + [(prefix + field, group, start + i) for i, field in enumerate(fields)])
+
+
+def _templates(messages, clock):
+    """{topic: CdrTemplate} of the state topics and /clock, from filled messages (the
+    groups of StateValues.compute)."""
+    def joint_state(n):
+        return _stamped('', 1, 0, [f'{name}[{i}]' for name in ('position', 'velocity', 'effort')
+                                   for i in range(n)])
+
+    markers = []   # the poses (7 numbers; the mass centres': 3) and the frame members' length
+    for i in range(len(messages['markers'].markers)):
+        start = 7 * i if i < 7 else 49 + 3 * (i - 7)
+        markers += _stamped(f'markers[{i}].', 1, start,
+                            [f'pose.{f}' for f in (_POSE if i < 7 else _POSE[:3])])
+        if 4 <= i < 7:
+            markers.append((f'markers[{i}].scale.z', 2, i - 4))
+    tf = _stamped('transforms[0].', 1, 0, [f'transform.{f}' for f in _TRANSFORM]) + [
+        slot for i in range(1, len(messages['/tf'].transforms))
+        for slot in _stamped(f'transforms[{i}].', 2, 4 * (i - 1),   # the joints: rotations
+                             [f'transform.{f}' for f in _TRANSFORM[3:]])]
+    slots = {
+        'joint_states': joint_state(len(rc.JOINT_NAMES)),
+        'state': joint_state(len(rc.STATE_NAMES)),
+        'pose': _stamped('', 1, 0, [f'pose.{f}' for f in _POSE]),
+        'odom': _stamped('', 1, 0, [f'pose.pose.{f}' for f in _POSE]) + [
+            (f'twist.twist.{f}.{axis}', 2, 3 * j + i) for j, f in enumerate(('linear', 'angular'))
+            for i, axis in enumerate('xyz')],
+        'markers': markers,
+        '/tf': tf,
+    }
+    templates = {topic: CdrTemplate(messages[topic], slots[topic]) for topic in STATE_TOPICS}
+    templates['/clock'] = CdrTemplate(clock, [('clock.sec', 0, 0), ('clock.nanosec', 0, 1)])
+    return templates
 
 
 def _transform(parent, child, translation=(0.0, 0.0, 0.0), quaternion=(0.0, 0.0, 0.0, 1.0)):

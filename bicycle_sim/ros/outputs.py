@@ -1,9 +1,14 @@
 """Where the node's messages go: its publishers, its recording and its Foxglove live view.
 
-A message is serialised once when it is recorded or served live; the bytes recorded are the
-bytes published (rclpy publishes serialised bytes as they are) and the bytes the Foxglove
-view sends.  :meth:`Outputs.prepare` records (under the simulation loop's lock, so the file
-has the messages in the order they happened), :meth:`Outputs.deliver` publishes (outside it).
+A message comes as a message object or as its CDR bytes (the state topics, from
+:meth:`bicycle_sim.ros.messages.BicycleMessages.update`); an object is serialised once when it
+is recorded or served live.  The bytes recorded are the bytes published (rclpy publishes
+serialised bytes as they are) and the bytes the Foxglove view sends.  :meth:`Outputs.prepare`
+records (under the simulation loop's lock, so the file has the messages in the order they
+happened), :meth:`Outputs.deliver` publishes (outside it): a topic that has no matched
+subscription at that moment is not published (it would reach nobody; asking costs less than
+publishing), only recorded and served live, unless it is latched (a late subscriber gets the
+last one).
 """
 
 from rclpy.serialization import serialize_message
@@ -28,6 +33,8 @@ class Outputs:
         self.names = {spec.name: node.resolve_topic_name(spec.name) for spec in specs}
         self.recorder = None
         self.view = None
+        #: Published whether or not anyone subscribes: the latched topics.
+        self._always = {spec.name for spec in self.specs if spec.latched}
 
     def __contains__(self, topic):
         return topic in self.publishers
@@ -69,20 +76,31 @@ class Outputs:
             self.recorder.write_message(topic, msg, clock_ns)
 
     def prepare(self, topic, msg, clock_ns):
-        """Record msg if recording; return what :meth:`deliver` publishes (msg, or its bytes)."""
-        if self.recorder is not None and topic in self.recorder.names:
-            return self.recorder.write_message(topic, msg, clock_ns)
-        if self.view is not None:
+        """Record msg (a message or its CDR bytes) if recording; return what :meth:`deliver`
+        publishes (msg, or its bytes)."""
+        recorder = self.recorder
+        if recorder is not None and topic in recorder.names:
+            if msg.__class__ is bytes:
+                recorder.write(topic, msg, clock_ns)
+                return msg
+            return recorder.write_message(topic, msg, clock_ns)
+        if self.view is not None and msg.__class__ is not bytes:
             return serialize_message(msg)
         return msg
 
     def deliver(self, topic, payload, clock_ns):
-        """Publish what :meth:`prepare` returned, and serve it live."""
-        self.publishers[topic].publish(payload)
+        """Publish what :meth:`prepare` returned (if the topic has subscribers or is latched),
+        and serve it live."""
+        if self.subscribed(topic):
+            self.publishers[topic].publish(payload)
         if self.view is not None:
             if not isinstance(payload, bytes):
                 payload = serialize_message(payload)
             self.view.publish(self.names[topic], payload, clock_ns)
+
+    def subscribed(self, topic):
+        """True if the topic is latched or has a matched subscription now."""
+        return topic in self._always or self.publishers[topic].get_subscription_count() > 0
 
     def broadcast_time(self, clock_ns):
         """Tell the Foxglove view's clients the simulation time (their timeline follows it)."""
