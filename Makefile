@@ -54,6 +54,7 @@ test: setup $(JS_STAMP)
 bench: setup
 	$(PY) benchmarks/bench_core.py
 	$(PY) benchmarks/bench_node.py
+	$(PY) benchmarks/bench_lockstep.py
 
 clean:
 	rm -rf build install log .pytest_cache
