@@ -125,3 +125,32 @@ def test_set_state_keeps_the_clock_and_is_a_reset_event(loop):
     with pytest.raises(ValueError):
         loop.set_state([np.nan] * 8, other.u)
     assert loop.clock_ns == 130_000_000
+
+
+def _drive(loop, real_time_factor, end_ns):
+    """Run a Driver until it reaches end_ns; return its loop's publications."""
+    import threading
+    from bicycle_sim.loop.driver import Driver
+    from bicycle_sim.loop.realtime import FixedRateScheduler
+    driver = Driver(loop, FixedRateScheduler(0.001, real_time_factor), end_ns=end_ns)
+    driver.on_end = driver.stop.set
+    thread = threading.Thread(target=driver.run)
+    thread.start()
+    thread.join(30.0)
+    assert not thread.is_alive()
+    return loop.published
+
+
+@pytest.mark.parametrize('real_time_factor', [0.0, 20.0])
+def test_the_driver_ends_exactly_at_the_duration_with_a_publication(loop, real_time_factor):
+    published = _drive(loop, real_time_factor, 35_000_000)
+    assert loop.clock_ns == 35_000_000 and loop.sim.steps == 35
+    assert published == [10_000_000, 20_000_000, 30_000_000, 35_000_000]
+
+
+def test_the_driver_steps_a_grant_while_paused_and_stops_at_the_end(loop):
+    loop.pause(True)
+    loop.grant(20)
+    published = _drive(loop, 0.0, 20_000_000)
+    assert loop.done == [(20, False)] and loop.clock_ns == 20_000_000
+    assert published[:2] == [10_000_000, 20_000_000]

@@ -158,9 +158,14 @@ class Driver:
         return n
 
     def _end_reached(self):
-        if (not self._ended and self.end_ns is not None
-                and self.loop.clock_ns >= self.end_ns):
+        """True once the clock is at end_ns; the first time, the final state is published
+        (unless that tick just did) and on_end runs."""
+        loop = self.loop
+        if not self._ended and self.end_ns is not None and loop.clock_ns >= self.end_ns:
             self._ended = True
+            if loop.phase != 0:
+                loop.phase = 0
+                loop.on_publish()
             self.on_end()
         return self._ended
 
@@ -209,9 +214,7 @@ class Driver:
             loop.tick(limited)
             scheduler.advance(limited)
             n -= limited
-            if limited < chunk:   # stopped at end_ns: publish the final state
-                loop.phase = 0
-                loop.on_publish()
+            if limited < chunk:   # stopped at end_ns
                 self._end_reached()
                 return
             if (published and self.lockstep is not None and loop.running
