@@ -59,6 +59,19 @@ def test_a_late_wakeup_is_caught_up_and_counted():
     assert s.lag() == pytest.approx(0.0003)
 
 
+def test_a_restart_drops_the_lag_instead_of_catching_it_up():
+    s = FixedRateScheduler(0.001, 1.0)
+    s.start(0.0)
+    s.poll(0.001)
+    s.advance(1)
+    assert s.poll(0.3005) == 299          # 0.3 s behind (under max_lag): a burst of 299
+    s.restart(0.3005)                     # what the driver does when the bicycle resumes
+    assert s.poll(0.3005) == 0 and s.lag(0.3005) == 0.0
+    assert s.poll(0.3015) == 1
+    s.advance(1)
+    assert s.total_ticks == 2             # the count since start() is kept
+
+
 def test_no_drift_over_a_long_run_with_jittery_wakeups():
     s = FixedRateScheduler(0.001, 1.0)
     s.start(0.0)

@@ -186,9 +186,14 @@ class Driver:
             if self._end_reached():
                 self.stop.wait(0.05)
                 continue
-            if self.lockstep is not None and loop.running and not self._was_running:
-                self.lockstep.drain(self.stop)   # resumed: the answers to frozen states in
-            self._was_running = loop.running
+            running = loop.running
+            if running and not self._was_running:   # resumed (or reset after a fall)
+                if self.lockstep is not None:
+                    self.lockstep.drain(self.stop)   # the answers to the frozen states in
+                # Real time goes on from now: a lag that built up while nothing moved (a
+                # loaded machine at start-up, a slow reset) is not caught up in a burst.
+                scheduler.restart(time.monotonic())
+            self._was_running = running
             if scheduler.real_time_factor > 0.0:
                 if not sleep_until(scheduler.next_deadline(), spin=self.spin, max_sleep=0.05):
                     continue

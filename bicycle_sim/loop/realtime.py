@@ -182,6 +182,11 @@ class FixedRateScheduler:
     def set_real_time_factor(self, real_time_factor, now):
         """Change the real-time factor; the grid restarts at ``now`` (no burst, no pause)."""
         self._rtf = self._check_rtf(real_time_factor)
+        self.restart(now)
+
+    def restart(self, now):
+        """The grid restarts at ``now``: ticks that were due are not caught up (after a pause,
+        when the lag that built up while nothing moved must not become a burst of steps)."""
         self._origin = float(now)
         self._k = 0
         self._last_poll = None
