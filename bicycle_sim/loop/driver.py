@@ -151,9 +151,9 @@ class Driver:
         self._pending_rtf = float(real_time_factor)
 
     def _ticks(self, n):
-        """At most n, and not past end_ns."""
+        """At most n, and while the bicycle moves not past end_ns."""
         loop = self.loop
-        if self.end_ns is not None and not loop.granting and loop.running:
+        if self.end_ns is not None and loop.running:
             n = min(n, max(0, loop.clock.steps_at(self.end_ns) - loop.sim.steps))
         return n
 
@@ -181,7 +181,7 @@ class Driver:
             if loop.granting:
                 loop.tick(loop.ticks_to_publication())
                 if not loop.granting:   # done: real time goes on from now
-                    scheduler.start(time.monotonic())
+                    scheduler.restart(time.monotonic())
                 continue
             if self._end_reached():
                 self.stop.wait(0.05)
@@ -198,7 +198,7 @@ class Driver:
                 if not sleep_until(scheduler.next_deadline(), spin=self.spin, max_sleep=0.05):
                     continue
                 n = scheduler.poll(time.monotonic())
-            elif loop.running:
+            elif running:
                 n = loop.ticks_to_publication()
             else:   # as fast as possible, but nothing to step: publish at the wall rate
                 self.stop.wait(loop.publish_ratio / loop.rate_hz)
@@ -211,7 +211,7 @@ class Driver:
         loop, scheduler = self.loop, self.scheduler
         while n > 0 and not self.stop.is_set() and not loop.granting:
             chunk = min(n, loop.ticks_to_publication())
-            limited = self._ticks(chunk) if loop.running else chunk
+            limited = self._ticks(chunk)
             if limited == 0:
                 self._end_reached()
                 return
