@@ -10,9 +10,10 @@ sympy, Python or the C compiler change:
     (fast real arithmetic, the fallback simulation path) and with :mod:`cmath` (complex-step
     differentiation for the exact linearisation).
 ``model-<compiled key>.so``
-    The same expressions in C (``model_expr.c``) together with the hand-written runtime
-    ``runtime.c`` (pitch by Newton's method, dependent speeds, constrained accelerations, RK4
-    stepping), concatenated into ``model.c`` and compiled as a shared library that
+    The same expressions in C (``model_expr.c``) together with the hand-written C of
+    :data:`RUNTIME_SOURCES` (``runtime.c``: pitch by Newton's method, dependent speeds,
+    constrained accelerations, RK4 stepping; then the adaptive integrator, the batch engine and
+    the sensors), concatenated into ``model.c`` and compiled as a shared library that
     :class:`bicycle_sim.dynamics.backend.CompiledBackend` loads with :mod:`ctypes`.  The
     compiled key (:func:`compiled_key`) adds the compiler and its flags to the model key.
 
@@ -47,9 +48,13 @@ import warnings
 from bicycle_sim.errors import BuildError
 
 PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
-RUNTIME_SOURCE = PACKAGE_DIR / 'runtime.c'
+#: The hand-written C, appended in this order to the generated expressions: the runtime (one
+#: bicycle: pitch, dependent speeds, accelerations, RK4), the adaptive integrator, the batch
+#: engine and the sensors.
+RUNTIME_SOURCES = tuple(PACKAGE_DIR / name for name in ('runtime.c', 'adaptive.c', 'batch.c',
+                                                      'sensors.c'))
 #: Files whose contents define the generated code.
-_KEY_SOURCES = (PACKAGE_DIR / 'model.py', pathlib.Path(__file__).resolve(), RUNTIME_SOURCE)
+_KEY_SOURCES = (PACKAGE_DIR / 'model.py', pathlib.Path(__file__).resolve(), *RUNTIME_SOURCES)
 #: Version of the model's formulation (recorded in runs); bump with any change of meaning.
 MODEL_VERSION = 1
 CFLAGS = ('-O2', '-fPIC', '-shared', '-std=c99', '-fno-math-errno')
@@ -384,8 +389,8 @@ def ensure_expressions(verbose=False):
 def _build_library(directory, compiler, lib_name, verbose):
     expressions = ensure_expressions(verbose=verbose)
     source = directory / 'model.c'
-    source.write_bytes(read_verified(expressions, 'model_expr.c') + b'\n'
-                       + RUNTIME_SOURCE.read_bytes())
+    source.write_bytes(b'\n'.join([read_verified(expressions, 'model_expr.c'),
+                                    *(path.read_bytes() for path in RUNTIME_SOURCES)]))
     start = time.perf_counter()
     cmd = [compiler, *CFLAGS, '-o', str(directory / lib_name), str(source), '-lm']
     proc = subprocess.run(cmd, capture_output=True, text=True)

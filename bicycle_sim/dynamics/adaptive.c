@@ -1,0 +1,1 @@
+/* adaptive: to be written (see bicycle_sim/dynamics/codegen.py RUNTIME_SOURCES). */

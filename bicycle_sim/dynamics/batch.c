@@ -1,0 +1,1 @@
+/* batch: to be written (see bicycle_sim/dynamics/codegen.py RUNTIME_SOURCES). */
