@@ -51,8 +51,8 @@ PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
 #: The hand-written C, appended in this order to the generated expressions: the runtime (one
 #: bicycle: pitch, dependent speeds, accelerations, RK4), the adaptive integrator, the batch
 #: engine and the sensors.
-RUNTIME_SOURCES = tuple(PACKAGE_DIR / name for name in ('runtime.c', 'adaptive.c', 'batch.c',
-                                                      'sensors.c'))
+RUNTIME_SOURCES = tuple(PACKAGE_DIR / name
+                        for name in ('runtime.c', 'adaptive.c', 'batch.c', 'sensors.c'))
 #: Files whose contents define the generated code.
 _KEY_SOURCES = (PACKAGE_DIR / 'model.py', pathlib.Path(__file__).resolve(), *RUNTIME_SOURCES)
 #: Version of the model's formulation (recorded in runs); bump with any change of meaning.
@@ -389,8 +389,9 @@ def ensure_expressions(verbose=False):
 def _build_library(directory, compiler, lib_name, verbose):
     expressions = ensure_expressions(verbose=verbose)
     source = directory / 'model.c'
-    source.write_bytes(b'\n'.join([read_verified(expressions, 'model_expr.c'),
-                                    *(path.read_bytes() for path in RUNTIME_SOURCES)]))
+    parts = [read_verified(expressions, 'model_expr.c')]
+    parts += [path.read_bytes() for path in RUNTIME_SOURCES]
+    source.write_bytes(b'\n'.join(parts))
     start = time.perf_counter()
     cmd = [compiler, *CFLAGS, '-o', str(directory / lib_name), str(source), '-lm']
     proc = subprocess.run(cmd, capture_output=True, text=True)
