@@ -1,7 +1,7 @@
 """The package's layout: the ROS import boundary, the layering, and size limits.
 
-Layers, lowest first (README "Layout"): ``errors``, ``dynamics``, ``control``, ``interface``,
-``loop``, ``recording``, ``ros``, ``cli``.  A module imports only from its own layer or lower
+Layers, lowest first (README "Layout"): ``errors``, ``dynamics``, ``sensors``, ``control``,
+``interface``, ``loop``, ``recording``, ``envs``, ``sweep``, ``ros``, ``cli``.  A module imports only from its own layer or lower
 ones; only ``bicycle_sim.ros`` (and the CLI verbs that start nodes) may import rclpy or a ROS
 message package.  ``bicycle_sim/__init__.py`` is the public API facade: it imports from
 ``dynamics`` and ``errors``, and from ``recording`` lazily (inside a function).
@@ -20,7 +20,8 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 PACKAGE = REPO / 'bicycle_sim'
-LAYERS = ['errors', 'dynamics', 'control', 'interface', 'loop', 'recording', 'ros', 'cli']
+LAYERS = ['errors', 'dynamics', 'sensors', 'control', 'interface', 'loop', 'recording', 'envs',
+          'sweep', 'ros', 'cli']
 #: Modules that may import ROS: the ROS layer and the CLI verbs that start nodes.
 ROS_ALLOWED = ('bicycle_sim.ros', 'bicycle_sim.cli.play', 'bicycle_sim.cli.demo')
 #: Top-level names of rclpy and the ROS message packages (and every ``rosidl_*``).
