@@ -184,8 +184,10 @@ class RosContext:
 
     def close(self):
         import rclpy
-        self.executor.shutdown(timeout_sec=1.0)
-        self.thread.join(timeout=2.0)
+        # The spinning thread must have left the executor before the node's handles go (else
+        # it can wake on a destroyed guard condition: rclpy's InvalidHandle in that thread).
+        self.executor.shutdown(timeout_sec=5.0)
+        self.thread.join(timeout=5.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
 
