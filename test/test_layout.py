@@ -1,10 +1,11 @@
 """The package's layout: the ROS import boundary, the layering, and size limits.
 
 Layers, lowest first (README "Layout"): ``errors``, ``dynamics``, ``sensors``, ``control``,
-``interface``, ``loop``, ``recording``, ``envs``, ``sweep``, ``ros``, ``cli``.  A module imports only from its own layer or lower
-ones; only ``bicycle_sim.ros`` (and the CLI verbs that start nodes) may import rclpy or a ROS
-message package.  ``bicycle_sim/__init__.py`` is the public API facade: it imports from
-``dynamics`` and ``errors``, and from ``recording`` lazily (inside a function).
+``interface``, ``loop``, ``recording``, ``envs``, ``sweep``, ``ros``, ``cli``. A module imports
+only from its own layer or lower ones; only ``bicycle_sim.ros`` (and the CLI verbs that start
+nodes) may import rclpy or a ROS message package. ``bicycle_sim/__init__.py`` is the public API
+facade: it imports from ``dynamics`` and ``errors``, and from ``recording`` lazily (inside a
+function).
 
 The modules are found by walking the package directory, so new ones are checked too.
 """
