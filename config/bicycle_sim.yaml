@@ -36,3 +36,25 @@
     lockstep: false                # with real_time_factor 0: wait for the controller's answers (read-only)
     lockstep_timeout: 1.0          # [s] of wall time a lockstep wait lasts at most
     start_paused: false            # start paused until the pause service resumes it (read-only)
+    # Simulated sensors (README "Simulated sensors"; sources of the defaults in
+    # bicycle_sim/sensors/devices.py): imu and sensors/joint_states when sensors is true.
+    sensors: false                 # publish imu and sensors/joint_states (read-only)
+    sensor_seed: 0                 # seed of the sensor noise (read-only)
+    imu_rate_hz: 200.0             # [Hz]; rate_hz / imu_rate_hz integer
+    imu_latency: 0.002             # [s], whole steps
+    imu_x: 0.3                     # [m] from the rear wheel centre, base_link axes
+    imu_y: 0.0                     # [m]
+    imu_z: 0.5                     # [m]
+    imu_gyro_noise_density: 8.7e-05      # [rad/s/sqrt(Hz)] (0.005 deg/s/sqrt(Hz))
+    imu_gyro_bias: 0.001                 # [rad/s]
+    imu_gyro_bias_random_walk: 2.0e-05   # [rad/s^2/sqrt(Hz)]
+    imu_gyro_resolution: 0.00027         # [rad/s]
+    imu_accel_noise_density: 0.00098     # [m/s^2/sqrt(Hz)] (100 ug/sqrt(Hz))
+    imu_accel_bias: 0.02                 # [m/s^2]
+    imu_accel_bias_random_walk: 0.0002   # [m/s^3/sqrt(Hz)]
+    imu_accel_resolution: 0.0024         # [m/s^2]
+    encoder_rate_hz: 100.0         # [Hz]; rate_hz / encoder_rate_hz integer
+    encoder_latency: 0.001         # [s], whole steps
+    encoder_wheel_counts: 4096     # [counts/rev]; 0 = exact
+    encoder_steer_counts: 4096     # [counts/rev]; 0 = exact
+    encoder_velocity: true         # velocities from successive positions

@@ -9,7 +9,8 @@ def add_parser(subparsers):
     parser = subparsers.add_parser('analyze', help='summary, plots and CSV of a recorded run')
     parser.add_argument('path', help='RUN.mcap')
     parser.add_argument('--plots', metavar='DIR',
-                        help='write states.png, torques.png, track.png into DIR')
+                        help='write states.png, torques.png, track.png (and imu.png, '
+                        'the IMU against the truth, when the run recorded it) into DIR')
     parser.add_argument('--csv', metavar='FILE', help='write the state series as CSV')
     parser.add_argument('--json', action='store_true', help='print the summary as JSON')
     add_force_argument(parser)
@@ -24,7 +25,8 @@ def run(args):
     if args.csv:   # before any work: nothing is half-written
         check_output(args.csv, args.force, inputs=(args.path,))
     if args.plots:
-        check_output_directory(args.plots, analysis.PLOT_FILES, args.force, inputs=(args.path,))
+        check_output_directory(args.plots, analysis.PLOT_FILES + ('imu.png',), args.force,
+                               inputs=(args.path,))
     recorded = load_run(args.path)
     summary = analysis.summarize(recorded)
     if args.csv:

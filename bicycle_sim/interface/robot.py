@@ -48,6 +48,9 @@ MOVING_JOINTS = rc.JOINT_NAMES
 #: The fixed joints (published once, on /tf_static, by robot_state_publisher).
 FIXED_JOINTS = ('rear_frame_mass_centre_joint', 'front_frame_mass_centre_joint')
 JOINTS = MOVING_JOINTS + FIXED_JOINTS
+#: The IMU's link and fixed joint, with ``imu_position`` only (the ``sensors`` setting): the
+#: sensor frame of ``imu`` (base_link's axes at the IMU, bicycle_sim.dynamics.imu).
+IMU_LINK, IMU_JOINT = 'imu_link', 'imu_joint'
 #: The link that carries each body's mass (the keys are ``Simulator.body_poses()`` names);
 #: its inertial frame is the body's frame at the body's mass centre.
 BODY_LINKS = {'rear_frame': REAR_FRAME_MASS_CENTRE, 'rear_wheel': REAR_WHEEL,
@@ -57,7 +60,7 @@ MATERIALS = {
     'tyre': (0.15, 0.15, 0.15, 0.9), 'spoke': (0.9, 0.9, 0.9, 1.0),
     'rear_frame': (0.8, 0.1, 0.1, 1.0), 'front_frame': (0.1, 0.3, 0.8, 1.0),
     'rear_frame_mass': (0.8, 0.1, 0.1, 0.8), 'front_frame_mass': (0.1, 0.3, 0.8, 0.8),
-    'wheel_mass': (0.9, 0.6, 0.1, 0.8),
+    'wheel_mass': (0.9, 0.6, 0.1, 0.8), 'imu': (0.1, 0.7, 0.2, 1.0),
 }
 #: Wheel width, frame tube diameter [m] (as the markers); shortest drawn tube [m].
 WHEEL_WIDTH, TUBE_DIAMETER, MIN_LENGTH = 0.04, 0.03, 1e-3
@@ -125,10 +128,11 @@ class RobotModel:
 
     ``parameters`` are Moore parameters (``Simulator.parameters``), ``nominal_pitch`` [rad]
     the pitch of the upright bicycle steered straight (``Simulator().q[PITCH]``), and
-    ``base_link`` the root link's name: every method uses that one name.
+    ``base_link`` the root link's name: every method uses that one name.  ``imu_position``
+    (x, y, z) [m] in base_link: the IMU's fixed link ``imu_link`` there (None: no IMU).
     """
 
-    def __init__(self, parameters, nominal_pitch, base_link=BASE_LINK):
+    def __init__(self, parameters, nominal_pitch, base_link=BASE_LINK, imu_position=None):
         missing = [name for name in MOORE_PARAMETERS if name not in parameters]
         if missing:
             raise ValueError(f'parameters lack {", ".join(missing)}')
@@ -162,23 +166,29 @@ class RobotModel:
             Joint(FIXED_JOINTS[1], 'fixed', FRONT_FRAME, FRONT_FRAME_MASS_CENTRE, _tuple(eo),
                   zero, None),
         )
+        self.imu_position = None if imu_position is None else _tuple(imu_position)
+        if self.imu_position is not None:
+            self.joints += (Joint(IMU_JOINT, 'fixed', base_link, IMU_LINK, self.imu_position,
+                                  zero, None),)
         self.inertials = self._inertials()
         self.visuals = self._visuals(ce)
+        if self.imu_position is not None:
+            self.visuals[IMU_LINK] = [Visual('box', (0.03, 0.02, 0.01), zero, zero, 'imu')]
 
     @classmethod
-    def of(cls, sim, base_link=BASE_LINK):
+    def of(cls, sim, base_link=BASE_LINK, imu_position=None):
         """The model of a Simulator that is upright and steered straight (as constructed)."""
         q = sim.q
         if q[names.ROLL] != 0.0 or q[names.STEER] != 0.0:
             raise ValueError('RobotModel.of needs the simulator upright and steered straight '
                              f'(roll {q[names.ROLL]!r}, steer {q[names.STEER]!r} rad): its '
                              'pitch is the nominal pitch')
-        return cls(sim.parameters, q[names.PITCH], base_link)
+        return cls(sim.parameters, q[names.PITCH], base_link, imu_position)
 
     @property
     def links(self):
         """The link names, the root (``base_link``) first."""
-        return (self.base_link,) + LINKS[1:]
+        return (self.base_link,) + LINKS[1:] + ((IMU_LINK,) if self.imu_position else ())
 
     def _inertials(self):
         """{link: Inertial}: each body's mass at its mass centre, in its frame's axes."""

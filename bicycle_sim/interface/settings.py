@@ -12,8 +12,10 @@ import os
 from typing import NamedTuple
 
 from bicycle_sim.dynamics.parameters import bicycle_file
+from bicycle_sim.sensors.devices import SensorConfig
 
 _PI = math.pi
+_SENSOR = SensorConfig()
 
 
 class SettingSpec(NamedTuple):
@@ -99,6 +101,50 @@ SETTINGS = (
                 (0.001, 3600.0)),
     SettingSpec('start_paused', False, 'Start paused (the state is published, the clock '
                 'stands still) until the pause service is called with false.', read_only=True),
+) + (
+    # The simulated sensors (bicycle_sim.sensors; defaults and their sources in
+    # bicycle_sim/sensors/devices.py): imu and sensors/joint_states, imu_link on /tf_static.
+    SettingSpec('sensors', False, 'Simulate the sensors: publish imu (sensor_msgs/Imu, '
+                'imu_link) and sensors/joint_states (the joint encoders).', read_only=True),
+    SettingSpec('sensor_seed', _SENSOR.sensor_seed, 'Seed [-] of the sensor noise: the same '
+                'seed and run give the same readings.', (0, 2**31 - 1), read_only=True),
+    SettingSpec('imu_rate_hz', _SENSOR.imu_rate_hz, 'IMU output rate [Hz]; rate_hz / '
+                'imu_rate_hz must be an integer.', (0.1, 100000.0), read_only=True),
+    SettingSpec('imu_latency', _SENSOR.imu_latency, 'IMU latency [s]: a reading taken at '
+                'step k (stamped then) is published at step k + latency rate_hz (whole steps).',
+                (0.0, 10.0), read_only=True),
+) + tuple(
+    SettingSpec(f'imu_{axis}', getattr(_SENSOR, f'imu_{axis}'), f'IMU position {axis} [m] '
+                'from the rear wheel centre in base_link axes (x forward, y left, z up).',
+                (-10.0, 10.0), read_only=True) for axis in 'xyz'
+) + tuple(
+    SettingSpec(f'imu_{kind}_{name}', getattr(_SENSOR, f'imu_{kind}_{name}'),
+                f'{label} {text} [{unit}].', bounds, read_only=True)
+    for kind, label, units in (
+        ('gyro', 'Gyro', ('rad/s/sqrt(Hz)', 'rad/s', 'rad/s^2/sqrt(Hz)', 'rad/s')),
+        ('accel', 'Accelerometer', ('m/s^2/sqrt(Hz)', 'm/s^2', 'm/s^3/sqrt(Hz)', 'm/s^2')))
+    for (name, text, bounds), unit in zip((
+        ('noise_density', 'white noise density (standard deviation of a reading: density '
+         'sqrt(imu_rate_hz))', (0.0, 100.0)),
+        ('bias', 'turn-on bias, on every axis', (-100.0, 100.0)),
+        ('bias_random_walk', 'bias random walk (bias increments of random_walk sqrt(1 / '
+         'imu_rate_hz) a reading)', (0.0, 100.0)),
+        ('resolution', 'output resolution (quantisation step, 0: none)', (0.0, 100.0))),
+        units)
+) + (
+    SettingSpec('encoder_rate_hz', _SENSOR.encoder_rate_hz, 'Encoder output rate [Hz] of '
+                'sensors/joint_states; rate_hz / encoder_rate_hz must be an integer.',
+                (0.1, 100000.0), read_only=True),
+    SettingSpec('encoder_latency', _SENSOR.encoder_latency, 'Encoder latency [s] (whole '
+                'steps), as imu_latency.', (0.0, 10.0), read_only=True),
+    SettingSpec('encoder_wheel_counts', _SENSOR.encoder_wheel_counts, 'Resolution of the '
+                'wheel encoders [counts/rev]; 0: exact angles.', (0, 2**31 - 1),
+                read_only=True),
+    SettingSpec('encoder_steer_counts', _SENSOR.encoder_steer_counts, 'Resolution of the '
+                'steer encoder [counts/rev]; 0: exact angle.', (0, 2**31 - 1), read_only=True),
+    SettingSpec('encoder_velocity', _SENSOR.encoder_velocity, 'Estimate the joint velocities '
+                'from successive encoder positions (backward difference); false: no velocity '
+                'in sensors/joint_states.', read_only=True),
 )
 SPECS = {spec.name: spec for spec in SETTINGS}
 ON_FALL_CHOICES = ('stop', 'reset')

@@ -54,6 +54,9 @@ COMMAND_TYPE = 'std_msgs/msg/Float64'
 #: The run's events (std_msgs/msg/String, one JSON object each): recorded, so that analysis and
 #: replay know where the run was reset, paused or reconfigured.
 EVENTS_TOPIC = 'events'
+#: The simulated sensors' topics (with the ``sensors`` setting; bicycle_sim.sensors).
+IMU_TOPIC, ENCODER_TOPIC = 'imu', 'sensors/joint_states'
+SENSOR_TOPICS = (IMU_TOPIC, ENCODER_TOPIC)
 
 TOPICS = (
     TopicSpec('joint_states', 'sensor_msgs/msg/JointState', 'published',
@@ -83,6 +86,12 @@ TOPICS = (
               'the simulation time at publish_rate_hz', headless=False, when='publish_clock'),
     TopicSpec('/diagnostics', 'diagnostic_msgs/msg/DiagnosticArray', 'published',
               'loop statistics at 1 Hz wall clock', headless=False),
+    TopicSpec(IMU_TOPIC, 'sensor_msgs/msg/Imu', 'published',
+              'the simulated IMU in imu_link at imu_rate_hz: angular velocity, specific force '
+              '(REP-145), no orientation (covariance -1)', when='sensors'),
+    TopicSpec(ENCODER_TOPIC, 'sensor_msgs/msg/JointState', 'published',
+              'the joint encoders at encoder_rate_hz: rear_wheel_joint, steer_joint, '
+              'front_wheel_joint positions (counts) and estimated velocities', when='sensors'),
 ) + tuple(
     TopicSpec(name, COMMAND_TYPE, 'subscribed', f'{name} command [N m], REP-103 signs')
     for name in COMMAND_TOPICS)

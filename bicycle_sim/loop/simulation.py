@@ -44,6 +44,10 @@ Hooks (attributes, callables; the defaults do nothing), called from the stepping
 ``on_steps_done(taken, cancelled)``
     A :meth:`grant` of steps while paused has ended (all taken, cancelled, a fall or a
     failed integration), after its last publication; outside the lock.
+``on_sensors(readings)``
+    With :attr:`sensors` set (a :class:`bicycle_sim.sensors.suite.SensorSuite`): the
+    readings due at this step, [(kind, reading)], under the lock.  Chunks of steps then also
+    end at every sample and delivery step of the sensors, and a reset resets them.
 
 Steps are taken in chunks that end at publication ticks, where a command arrives or times
 out; the fall check runs after each chunk (one step at a time near the steer limit, so that a
@@ -88,7 +92,8 @@ class SimulationLoop:
                              f'({self.rate_hz} Hz)')
         self.on_publish = self.on_command = self.on_fall = _nothing
         self.on_diverge = self.on_reset = self.on_reset_failed = self.on_event = _nothing
-        self.on_steps_done = _nothing
+        self.on_steps_done = self.on_sensors = _nothing
+        self.sensors = None   # a SensorSuite (bicycle_sim.sensors.suite), if simulated
         self.lock = threading.RLock()
         self.clock = StepClock(self.rate_hz, clock_ns)
         self.clock_ns = int(clock_ns)
@@ -178,6 +183,8 @@ class SimulationLoop:
         self.fallen = False
         self.diverged = False
         self.error = None
+        if self.sensors is not None:
+            self.sensors.reset()
         self.on_reset()
         self.on_event('reset', dict(info, clock_ns=self.clock_ns, state={
             'q': self.sim.q.tolist(), 'u': self.sim.u.tolist()}))
@@ -276,6 +283,8 @@ class SimulationLoop:
                 m = self._steps_near_steer_limit(self._steps_until_change(n - taken))
                 if self.paused:   # steps granted while paused
                     m = min(m, self.granted)
+                if self.sensors is not None:
+                    m = min(m, self.sensors.steps_until_event())
                 t4, t6, t7 = conventions.torques_from_commands(
                     *self.commands.active(self.clock_ns)[0])
                 before = self.sim.steps
@@ -291,6 +300,10 @@ class SimulationLoop:
                 taken += m
                 self._count_granted(m)
                 self.clock_ns = self.clock.at(self.sim.steps)
+                if self.sensors is not None:
+                    readings = self.sensors.update(self.clock_ns)
+                    if readings:
+                        self.on_sensors(readings)
                 q = self.sim.q
                 roll = float(q[ROLL])
                 if not self.detect_falls:

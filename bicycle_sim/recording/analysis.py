@@ -184,4 +184,5 @@ def plot(run, directory):
     fig.tight_layout()
     paths.append(directory / PLOT_FILES[2])
     _save(plt, fig, paths[-1])
-    return paths
+    from bicycle_sim.recording.imu_analysis import plot_imu   # imu.png, with IMU readings
+    return paths + [p for p in (plot_imu(run, directory),) if p is not None]

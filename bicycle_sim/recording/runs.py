@@ -120,6 +120,10 @@ class Run(NamedTuple):
     applied: Optional[np.ndarray] = None
     events: tuple = ()        # Event, in file order; () for files recorded without them
     damaged: int = 0          # messages of the file skipped as damaged (failed CRC, ...)
+    #: The ``imu`` readings (recorded with the sensors setting), else None: time_ns (their
+    #: stamps: when taken), angular_velocity (n, 3) [rad/s], linear_acceleration (n, 3)
+    #: [m/s^2], in the sensor frame (REP-103, bicycle_sim.dynamics.imu).
+    imu: Optional[Dict[str, np.ndarray]] = None
 
     def dataframe(self):
         """The state series as a pandas DataFrame indexed by time [s] (model names)."""
@@ -166,8 +170,8 @@ def _read_run_file(path):
 
 def _check_decoded(contents, ns):
     """RunError unless the topics a run is read from are CDR messages that were decoded."""
-    used = {f'{ns}/{rel}' for rel in ('state', 'joint_states', 'fallen', EVENTS_TOPIC)
-            + tuple(COMMAND_TOPICS)}
+    used = {f'{ns}/{rel}' for rel in (
+        'state', 'joint_states', 'fallen', EVENTS_TOPIC, topics.IMU_TOPIC) + COMMAND_TOPICS}
     for topic in sorted(used & set(contents.topics)):
         encoding = contents.encodings.get(topic, 'cdr')
         if encoding != 'cdr':
@@ -213,6 +217,7 @@ def _collect(messages, ns):
     times_ns, qs, us, efforts, fallen_ns, applied, events = [], [], [], [], [], [], []
     torque_index = [rc.STATE_NAMES.index(n) for n in ('roll', 'rear_wheel', 'steer')]
     commands = {name: ([], []) for name in COMMAND_TOPICS}
+    imu = ([], [], [])
     counts: Dict[str, int] = {}
     # After a reset of the clock to 0 (reset_simulation) the stamps start again; the file's
     # log times go on, and so do the run's times: the stamps plus the clock before the reset.
@@ -233,6 +238,10 @@ def _collect(messages, ns):
         elif rel in commands:
             commands[rel][0].append(m.log_time)
             commands[rel][1].append(msg.data)
+        elif rel == topics.IMU_TOPIC:
+            imu[0].append(ns_from_stamp(msg.header.stamp) + offset_ns)
+            for values, v in ((imu[1], msg.angular_velocity), (imu[2], msg.linear_acceleration)):
+                values.append((v.x, v.y, v.z))
         elif rel == 'fallen' and msg.data:
             fallen_ns.append(int(m.log_time))
         elif rel == EVENTS_TOPIC:
@@ -247,7 +256,10 @@ def _collect(messages, ns):
         commands={k: _series(t, v) for k, (t, v) in commands.items()},
         fallen=[s_from_ns(t) for t in fallen_ns], fallen_ns=fallen_ns, message_counts=counts,
         applied=np.array(applied).reshape(-1, 3) if len(applied) == len(qs) else None,
-        events=tuple(events))
+        events=tuple(events),
+        imu=None if not imu[0] else {
+            'time_ns': np.array(imu[0], dtype=np.int64), 'angular_velocity': np.array(imu[1]),
+            'linear_acceleration': np.array(imu[2])})
 
 
 def _event(text, log_time, samples, commands):

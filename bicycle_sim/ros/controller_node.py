@@ -12,6 +12,11 @@ Subscription
         (simulation time), so the controller follows any ``real_time_factor`` without
         ``/clock``.
 
+    With ``input: sensors`` it reads the simulated sensors instead: ``imu`` (sensor_msgs/Imu)
+    and ``sensors/joint_states`` (the encoders; the simulator with ``sensors:=true``), through
+    the complementary filter of :mod:`bicycle_sim.control.estimator`; the law runs once per
+    encoder message, the state timeout counts those.
+
 Publications (``std_msgs/msg/Float64``, N m, REP-103 signs)
     ``steer_torque``       positive steers left: the scheduled LQR steer law.
     ``rear_wheel_torque``  positive drives forward: the PI speed loop on ``target_speed``.
@@ -33,10 +38,12 @@ import time
 from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Float64
 
 from bicycle_sim import control
+from bicycle_sim.control.estimator import SensorEstimator
+from bicycle_sim.dynamics.parameters import load_parameters
 from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.errors import ParameterError
 from bicycle_sim.interface import conventions as rc, topics
@@ -86,7 +93,15 @@ SETTINGS = (
                 'steer torque [N m].', (1e-4, 1000.0), read_only=True),
     SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
                 '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
+    SettingSpec('input', 'state', 'What the control law reads [-]: "state" (the true state) or '
+                '"sensors" (imu and sensors/joint_states through the complementary filter of '
+                'bicycle_sim.control.estimator; run the simulator with sensors:=true).',
+                read_only=True),
+    SettingSpec('roll_filter_time_constant', 1.0, 'With input "sensors": time constant [s] '
+                'of the roll complementary filter (gyro above, gravity below).', (0.01, 100.0),
+                read_only=True),
 )
+INPUTS = ('state', 'sensors')
 _SPECS = {spec.name: spec for spec in SETTINGS}
 #: State entries the control law reads.
 _NEEDED = ('x', 'y', 'yaw', 'roll', 'steer')
@@ -135,7 +150,10 @@ class BalanceControllerNode(Node):
             raise StartupError(f'invalid bicycle file {p["bicycle"]!r}: {exc}') from None
         except (ValueError, OSError) as exc:
             raise StartupError(str(exc)) from None
+        if p['input'] not in INPUTS:
+            raise StartupError(f'input must be one of {", ".join(INPUTS)}, got {p["input"]!r}')
         self._state_timeout = p['state_timeout']
+        self._estimator = None
         self._index = None          # name -> index in the state message, cached
         self._names = None
         self._last_stamp_ns = None  # of the previous state message (simulation time)
@@ -149,7 +167,10 @@ class BalanceControllerNode(Node):
         self._pub_rear = self.create_publisher(Float64, 'rear_wheel_torque',
                                                qos('rear_wheel_torque'))
         self._steer_msg, self._rear_msg = Float64(), Float64()
-        self.create_subscription(JointState, 'state', self._on_state, qos('state'))
+        if p['input'] == 'state':
+            self.create_subscription(JointState, 'state', self._on_state, qos('state'))
+        else:
+            self._subscribe_sensors(p, qos)
         self.add_on_set_parameters_callback(self._validate_settings)
         self.add_post_set_parameters_callback(self._apply_settings)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
@@ -179,6 +200,31 @@ class BalanceControllerNode(Node):
             raise ValueError(f'state message lacks {", ".join(missing)}')
         return index
 
+    def _subscribe_sensors(self, p, qos):
+        """Input 'sensors': the estimator, fed by imu; the law runs at each encoder reading."""
+        rr = load_parameters(resolve_bicycle(p['bicycle']))['rr']
+        self._estimator = SensorEstimator(rr, tau=p['roll_filter_time_constant'])
+        self.create_subscription(Imu, topics.IMU_TOPIC, self._on_imu, qos(topics.IMU_TOPIC))
+        self.create_subscription(JointState, topics.ENCODER_TOPIC, self._on_encoders,
+                                 qos(topics.ENCODER_TOPIC))
+
+    def _on_imu(self, msg):
+        w, f = msg.angular_velocity, msg.linear_acceleration
+        values = (w.x, w.y, w.z, f.x, f.y, f.z)
+        if all(math.isfinite(v) for v in values):
+            self._estimator.imu(ns_from_stamp(msg.header.stamp), values[:3], values[3:])
+
+    def _on_encoders(self, msg):
+        if len(msg.position) < 3 or len(msg.velocity) < 3 or not all(
+                math.isfinite(v) for v in list(msg.position) + list(msg.velocity)):
+            self.get_logger().warn('sensors/joint_states without 3 finite positions and '
+                                   'velocities (encoder_velocity must be true); ignored',
+                                   throttle_duration_sec=_THROTTLE)
+            return
+        stamp_ns = ns_from_stamp(msg.header.stamp)
+        self._estimator.encoders(stamp_ns, msg.position, msg.velocity)
+        self._run_law(stamp_ns, *self._estimator.state())
+
     def _on_state(self, msg):
         if msg.name != self._names:
             try:
@@ -200,7 +246,15 @@ class BalanceControllerNode(Node):
             self.get_logger().warn('non-finite state message ignored',
                                    throttle_duration_sec=_THROTTLE)
             return
-        stamp_ns = ns_from_stamp(msg.header.stamp)
+        x, y, yaw, roll, steer = pos
+        x_rate, y_rate, _, roll_rate, steer_rate = vel
+        sign = rc.STATE_SIGNS   # ROS value = sign * model value (and back)
+        self._run_law(ns_from_stamp(msg.header.stamp), sign['roll'] * roll,
+                      sign['steer'] * steer, sign['roll'] * roll_rate,
+                      sign['steer'] * steer_rate, control.forward_speed(x_rate, y_rate, yaw))
+
+    def _run_law(self, stamp_ns, roll, steer, roll_rate, steer_rate, speed):
+        """The control law on a state (Moore signs) stamped stamp_ns; publish the torques."""
         dt = 0.0
         if self._last_stamp_ns is not None:
             dt = s_from_ns(stamp_ns - self._last_stamp_ns)
@@ -214,13 +268,7 @@ class BalanceControllerNode(Node):
             self.get_logger().info('state messages are arriving again' if self._received > 1
                                    else 'state messages are arriving')
 
-        x, y, yaw, roll, steer = pos
-        x_rate, y_rate, _, roll_rate, steer_rate = vel
-        sign = rc.STATE_SIGNS   # ROS value = sign * model value (and back)
-        speed = control.forward_speed(x_rate, y_rate, yaw)
-        t7, t6 = self._controller.update(
-            sign['roll'] * roll, sign['steer'] * steer, sign['roll'] * roll_rate,
-            sign['steer'] * steer_rate, speed, dt)
+        t7, t6 = self._controller.update(roll, steer, roll_rate, steer_rate, speed, dt)
         _, rear_cmd, steer_cmd = rc.commands_from_torques(0.0, t6, t7)
         self._publish(steer_cmd, rear_cmd)
 
@@ -237,6 +285,8 @@ class BalanceControllerNode(Node):
         if not self._stale:
             self._stale = True
             self._controller.reset()
+            if self._estimator is not None:
+                self._estimator.reset()
             self._last_stamp_ns = None
         self._publish(0.0, 0.0)
         # Two call sites: rclpy throttles each separately.

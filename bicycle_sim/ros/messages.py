@@ -100,10 +100,12 @@ class BicycleMessages:
     :class:`bicycle_sim.interface.state_values.StateValues`), :meth:`update_messages` the
     message objects (pre-built, structure fixed at construction) with the same contents."""
 
-    def __init__(self, sim, frame_id='odom', base_frame_id='base_link', frame_prefix=''):
-        """``sim`` must be upright and steered straight: its pitch is the base_link offset."""
+    def __init__(self, sim, frame_id='odom', base_frame_id='base_link', frame_prefix='',
+                 imu_position=None):
+        """``sim`` must be upright and steered straight: its pitch is the base_link offset.
+        ``imu_position``: the IMU's imu_link (robot description, /tf_static), or None."""
         p = sim.parameters
-        self.robot = RobotModel.of(sim, base_frame_id)
+        self.robot = RobotModel.of(sim, base_frame_id, imu_position)
         frame_id = frame_prefix + frame_id
         self._d2 = p['d2']
         self.joints = JointState(name=list(rc.JOINT_NAMES))

@@ -95,6 +95,7 @@ from bicycle_sim.ros.messages import (BicycleMessages, diagnostic_array, message
                                       qos_profile, Snapshot)
 from bicycle_sim.ros.outputs import Outputs
 from bicycle_sim.ros.runner import run, StartupError
+from bicycle_sim.ros.sensors import imu_position, SensorOutput
 from bicycle_sim.ros.settings import declare_settings, validation_result
 from bicycle_sim.ros.sim_control import SimulationControl
 
@@ -123,7 +124,7 @@ def make_loop(settings):
     # Built while the bicycle is upright and straight (as the Simulator constructor leaves
     # it): its pitch is the offset that makes base_link's nominal orientation the identity.
     messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'],
-                               settings['frame_prefix'])
+                               settings['frame_prefix'], imu_position(settings))
     loop = SimulationLoop(sim, settings, reset=False)
     try:
         loop.reset()
@@ -139,6 +140,7 @@ class BicycleSimNode(Node):
         super().__init__(NODE_NAME, **kwargs)
         settings = declare_settings(self, SETTINGS)
         self._loop, self._messages, self._bicycle_path = make_loop(settings)
+        SensorOutput.attach(self._loop, settings, lambda *args: self._out.send(*args))
         self._rate_hz = self._loop.rate_hz
         self._scheduler = FixedRateScheduler(1.0 / self._rate_hz, settings['real_time_factor'],
                                              max_lag=MAX_LAG)
