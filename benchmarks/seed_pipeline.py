@@ -37,6 +37,8 @@ SEED_INITIAL_XDOT = np.array([
 
 INITIAL_SPEED = 4.6  # m/s
 INITIAL_ROLL_RATE = 0.5  # rad/s
+#: The speeds the seed's velocity constraints determine from u4, u6, u7.
+DEPENDENT_SPEEDS = ('u1', 'u2', 'u3', 'u5', 'u8')
 
 
 def _derive_seed_model():
@@ -189,6 +191,7 @@ def _derive_seed_model():
         id11, id22, ie11, ie22, ie33, ie31, if11, if22, alpha)}
     syms.update({s.name: s for s in (q1, q2, q3, q4, q5, q7, u1, u2, u3, u4, u5, u6, u7, u8)})
     syms['holonomic'] = holonomic
+    syms['nonholonomic'] = nonholonomic
     return kane, syms
 
 
@@ -352,6 +355,13 @@ def build_seed_system(cache_dir=None):
         """Holonomic constraint residual [m] for the seed's constants."""
         return holonomic_func(q5_value, q4_value, q7_value, *geometry)
 
+    # The seed's own velocity constraints, linear in the speeds: A_dep u_dep + A_ind u_ind = 0.
+    nh = sm.Matrix(syms['nonholonomic']).subs(c)
+    dep = [s[k] for k in DEPENDENT_SPEEDS]
+    ind = [s[k] for k in ('u4', 'u6', 'u7')]
+    coords = [s[k] for k in ('q3', 'q4', 'q5', 'q7')]
+    constraint_matrices = sm.lambdify(coords, (nh.jacobian(dep), nh.jacobian(ind)))
+
     info = {
         'derivation_s': derivation_s,
         'generation_s': generation_s,
@@ -361,17 +371,40 @@ def build_seed_system(cache_dir=None):
         'build_dir': cache_dir,
         'state_names': state_names,
         'eval_holonomic': eval_holonomic,
+        'constraint_matrices': constraint_matrices,
         'build_log': record['build_log'],
     }
     return system, info
 
 
-def time_seed_integration(system, duration=10.0, rate_hz=1000.0, repeats=3):
+def consistent_initial_conditions(system, info):
+    """The seed's initial conditions with u1, u2, u3, u5, u8 solved from its constraints.
+
+    The seed starts from u1 = 4.6 m/s, but its first no-slip constraint (the velocity of the
+    point dn along a1, which the seed's kinematics make the rear wheel's material contact
+    point) is u1 cos q3 + u2 sin q3 = 0: its own constraints make u1 = u2 = 0 (the seed's q1, q2
+    do not follow the contact point; they stay put when the equations are used consistently).
+    The other dependent speeds follow from u4, u6, u7 in the same solve.  Returns a new dict
+    for ``system.initial_conditions``.
+    """
+    ic = dict(system.initial_conditions)
+    by_name = {str(k).replace('(t)', ''): k for k in ic}
+    values = {name: ic[sym] for name, sym in by_name.items()}
+    A_dep, A_ind = info['constraint_matrices'](*(values[k] for k in ('q3', 'q4', 'q5', 'q7')))
+    u_ind = np.array([values[k] for k in ('u4', 'u6', 'u7')], dtype=float)
+    u_dep = np.linalg.solve(np.array(A_dep, dtype=float), -np.array(A_ind, dtype=float) @ u_ind)
+    for name, value in zip(DEPENDENT_SPEEDS, u_dep):
+        ic[by_name[name]] = float(value)
+    return ic
+
+
+def time_seed_integration(system, duration=10.0, rate_hz=1000.0, repeats=3, **solver_kwargs):
     """Time ``system.integrate()`` (the seed's odeint pipeline) over ``duration`` seconds.
 
     Sets ``system.times = np.linspace(0, duration, int(duration*rate_hz) + 1)`` so that the
     output is sampled like the project's fixed-step simulator, then runs ``integrate()``
-    ``repeats`` times and keeps the best wall time (``time.perf_counter``).
+    ``repeats`` times and keeps the best wall time (``time.perf_counter``).  ``solver_kwargs``
+    (e.g. ``rtol``, ``atol``) go to ``odeint`` (default: its defaults, rtol = atol = 1.49e-8).
 
     Returns
     =======
@@ -380,7 +413,8 @@ def time_seed_integration(system, duration=10.0, rate_hz=1000.0, repeats=3):
         (``duration / seconds``), ``duration``, ``rate_hz``, ``n_samples``, ``final_state``
         (ndarray, PyDy state order), ``n_steps`` and ``n_rhs_evals`` (odeint's internal step
         and RHS evaluation counts, from one extra untimed run), ``initial_xdot`` (a copy of
-        ``system.evaluate_ode()`` at the initial state), ``state_names``.
+        ``system.evaluate_ode()`` at the initial state), ``state_names``, ``trajectory``
+        (ndarray, one row a sample).
     """
     system.times = np.linspace(0.0, duration, int(duration*rate_hz) + 1)
     # PyDy's generated RHS returns the same preallocated xdot buffer on every call, so copy it
@@ -391,12 +425,12 @@ def time_seed_integration(system, duration=10.0, rate_hz=1000.0, repeats=3):
     trajectory = None
     for _ in range(max(1, int(repeats))):
         start = time.perf_counter()
-        trajectory = system.integrate()
+        trajectory = system.integrate(**solver_kwargs)
         all_seconds.append(time.perf_counter() - start)
     seconds = min(all_seconds)
 
     # One extra, untimed run for odeint's statistics (same solver, same tolerances).
-    _, stats = system.integrate(full_output=True)
+    _, stats = system.integrate(full_output=True, **solver_kwargs)
 
     return {
         'seconds': seconds,
@@ -410,6 +444,7 @@ def time_seed_integration(system, duration=10.0, rate_hz=1000.0, repeats=3):
         'n_rhs_evals': int(stats['nfe'][-1]),
         'initial_xdot': initial_xdot,
         'state_names': tuple(str(x).replace('(t)', '') for x in system.states),
+        'trajectory': np.array(trajectory, dtype=float),
     }
 
 

@@ -21,6 +21,11 @@ SAMPLE_PERIOD = 0.01
 MAX_DURATION = 1.0e6
 #: Allowed steps [s] (--dt): the node's rate_hz range, 10 to 100000 Hz.
 DT_RANGE = (1.0e-5, 0.1)
+#: --integrator: fixed RK4 steps of --dt through the node's loop, or adaptive DOP853
+#: (Simulator.trajectory at the samples; only without torque commands to honour at steps).
+INTEGRATORS = ('fixed', 'adaptive')
+#: Samples [s] per Simulator.trajectory call of an adaptive run (a fall ends the run within it).
+ADAPTIVE_BATCH = 1.0
 
 
 def _duration(text):
@@ -33,8 +38,12 @@ def _duration(text):
 
 def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_rate=0.5,
                      roll=0.0, steer=0.0, steer_rate=0.0, fall_angle=math.pi / 4,
-                     steer_limit=1.4):
+                     steer_limit=1.4, integrator='fixed', rtol=1e-10):
     """Run a torque-free headless simulation; return a dict summarising it.
+
+    integrator 'fixed' steps RK4 at dt through the node's loop; 'adaptive' integrates with
+    :meth:`Simulator.trajectory` (DOP853 at ``rtol``, atol 1e-12) to the samples (every
+    SAMPLE_PERIOD and the end), where falls are then detected (steps: the adaptive steps).
 
     The run ends early when |roll| exceeds fall_angle [rad] or |steer| steer_limit [rad] (a
     fall: fall_reason 'roll' or 'steer') or the model cannot be
@@ -53,8 +62,13 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     from bicycle_sim.loop.clock import rate_of_step
     from bicycle_sim.loop.simulation import SimulationLoop
 
+    if integrator not in INTEGRATORS:
+        raise ValueError(f'integrator must be one of {", ".join(INTEGRATORS)}, '
+                         f'got {integrator!r}')
     sim = Simulator(parameters, dt=dt)
     sim.reset(speed=speed, roll_rate=roll_rate, roll=roll, steer=steer, steer_rate=steer_rate)
+    if integrator == 'adaptive':
+        return _adaptive_summary(sim, duration, fall_angle, steer_limit, rtol)
     rate = rate_of_step(dt)
     sample = max(1, int(round(SAMPLE_PERIOD / dt)))
     settings = dict(st.defaults(), rate_hz=rate, publish_rate_hz=rate / sample,
@@ -104,11 +118,63 @@ def simulate_summary(duration=10.0, dt=0.001, parameters=None, speed=4.6, roll_r
     }
 
 
+def _adaptive_summary(sim, duration, fall_angle, steer_limit, rtol):
+    """simulate_summary with integrator 'adaptive' (the same keys, and 'integrator')."""
+    import numpy as np
+
+    from bicycle_sim.dynamics import adaptive, names
+    from bicycle_sim.errors import IntegrationError
+    n = max(1, int(math.ceil(duration / SAMPLE_PERIOD - 1e-9)))
+    times = np.minimum(np.arange(1, n + 1) * SAMPLE_PERIOD, duration)
+    e0, q_last, end = sim.energy(), sim.q, None
+    s = dict(roll=abs(q_last[names.ROLL]), steer=abs(q_last[names.STEER]), hol=0.0, nh=0.0,
+             distance=0.0, energy=0.0, steps=0, reason=None, error=None)
+    per_batch = max(1, int(round(ADAPTIVE_BATCH / SAMPLE_PERIOD)))
+    start = time.perf_counter()
+    for k in range(0, n, per_batch):
+        try:
+            result = adaptive.advance(sim, times=times[k:k + per_batch], rtol=rtol)
+            samples = zip(times[k:k + per_batch], result.q, result.u)
+            s['steps'] += result.steps
+        except IntegrationError as exc:   # the samples before the failure, then diverged
+            s.update(reason='diverged', error=str(exc))
+            samples = zip(times[k:k + per_batch], *exc.partial)
+        for t, q, u in samples:
+            s['roll'], s['steer'] = (max(s['roll'], abs(q[names.ROLL])),
+                                     max(s['steer'], abs(q[names.STEER])))
+            s['distance'] += math.hypot(q[names.X] - q_last[names.X], q[names.Y] - q_last[names.Y])
+            hol, nh = sim.constraint_residuals(q, u)
+            s['hol'], s['nh'] = max(s['hol'], hol), max(s['nh'], nh)
+            s['energy'] = max(s['energy'], abs(sim.energy(q, u) - e0) / abs(e0))
+            q_last = q
+            if abs(q[names.ROLL]) > fall_angle or abs(q[names.STEER]) > steer_limit:
+                s['reason'] = 'roll' if abs(q[names.ROLL]) > fall_angle else 'steer'
+                s['error'] = None   # a fall before any failure after it
+                end = (t, q, u)
+                break
+        if end or s['reason']:
+            break
+    wall = time.perf_counter() - start
+    t_end, q, u = end or (sim.time, sim.q, sim.u)
+    final = dict(zip(names.COORDINATE_NAMES + names.SPEED_NAMES, map(float, [*q, *u])))
+    return {'duration_s': t_end, 'steps': s['steps'], 'wall_s': wall,
+            'real_time_factor': t_end / wall if wall > 0 else math.inf,
+            'backend': sim.backend, 'final': final, 'max_abs_roll_rad': s['roll'],
+            'max_abs_steer_rad': s['steer'], 'distance_m': s['distance'],
+            'energy_relative_change': (sim.energy(q, u) - e0) / abs(e0),
+            'max_holonomic_residual_m': s['hol'], 'max_nonholonomic_residual_m_s': s['nh'],
+            'fell': s['reason'] is not None,
+            'fall_time_s': t_end if s['reason'] is not None else None,
+            'fall_reason': s['reason'], 'error': s['error'],
+            'max_abs_energy_relative_change': s['energy'], 'integrator': 'adaptive'}
+
+
 def format_summary(s):
     """Human-readable text of a :func:`simulate_summary` result."""
     f = s['final']
     lines = [
-        f"simulated {s['duration_s']:.3f} s in {s['steps']} steps ({s['backend']} model), "
+        f"simulated {s['duration_s']:.3f} s in {s['steps']} "
+        f"{'adaptive ' if s.get('integrator') == 'adaptive' else ''}steps ({s['backend']} model), "
         f"wall time {s['wall_s']:.3f} s, {s['real_time_factor']:.0f}x real time",
         f"final: x = {f['x']:.4f} m, y = {f['y']:.4f} m, yaw = {f['yaw']:.5f} rad, "
         f"roll = {f['roll']:.3e} rad, steer = {f['steer']:.3e} rad, "
@@ -155,6 +221,14 @@ def add_parser(subparsers):
                      'roll_torque, rear_wheel_torque, steer_torque [N m, REP-103 signs]')
     sim.add_argument('--publish-rate', type=positive_float, default=100.0,
                      help='with --output: rate [Hz] of the recorded state topics (100)')
+    sim.add_argument('--integrator', choices=INTEGRATORS, default='fixed',
+                     help='fixed: RK4 steps of --dt through the loop of the node, falls detected '
+                     'at every step (the default; the one for --torques); adaptive: DOP853 at '
+                     '--rtol, faster and more accurate, falls detected at the samples (the '
+                     f'summary every {SAMPLE_PERIOD:g} s, --output at the publication rate)')
+    sim.add_argument('--rtol', type=bounded_float(1e-13, 1e-2, ''), default=1e-12,
+                     help='with --integrator adaptive: relative tolerance, 1e-13 to 1e-2 '
+                     '(1e-12, atol 1e-12: the samples within about 2e-11 of the exact motion)')
     sim.add_argument('--quiet', action='store_true', help='no progress bar')
     sim.set_defaults(func=run)
     return sim
@@ -163,6 +237,9 @@ def add_parser(subparsers):
 def run(args):
     """Simulate; print the summary or what was recorded."""
     from bicycle_sim.interface import conventions as rc
+    if args.integrator == 'adaptive' and args.torques:
+        raise ValueError('--integrator adaptive integrates torque-free runs: use --integrator '
+                         'fixed with --torques (commands are applied at fixed steps)')
     if args.output:
         return _record(args)
     if args.torques:
@@ -172,7 +249,8 @@ def run(args):
     summary = simulate_summary(duration=args.duration, dt=args.dt, parameters=args.bicycle,
                                speed=ic['speed'], roll_rate=ic['roll_rate'], roll=ic['roll'],
                                steer=ic['steer'], steer_rate=ic['steer_rate'],
-                               fall_angle=args.fall_angle, steer_limit=args.steer_limit)
+                               fall_angle=args.fall_angle, steer_limit=args.steer_limit,
+                               integrator=args.integrator, rtol=args.rtol)
     print(format_summary(summary))
     return 0
 
@@ -198,7 +276,8 @@ def _record(args):
         target = os.path.join(head, f'.{tail}.{os.getpid()}.partial.mcap')
     try:
         result = headless.simulate_to_mcap(target, args.duration, overrides, args.torques,
-                                           progress=sys.stderr.isatty() and not args.quiet)
+                                           progress=sys.stderr.isatty() and not args.quiet,
+                                           integrator=args.integrator, rtol=args.rtol)
         if target != args.output:
             os.replace(target, args.output)
     finally:

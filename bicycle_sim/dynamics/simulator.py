@@ -4,10 +4,13 @@ import math
 
 import numpy as np
 
+from bicycle_sim.dynamics import adaptive as _adaptive
 from bicycle_sim.dynamics import backend as _backend
 from bicycle_sim.dynamics import linearisation
 from bicycle_sim.dynamics import parameters as _parameters
 from bicycle_sim.dynamics import tables
+from bicycle_sim.dynamics.arguments import finite as _finite, state_pair, step_count
+from bicycle_sim.dynamics.arguments import torques as _torque_values
 from bicycle_sim.dynamics.names import (
     COORDINATE_NAMES, INDEPENDENT_SPEEDS, INPUT_NAMES, INTEGRATED_INDEX, INTEGRATED_STATE, PITCH,
     PITCH_RATE, REAR_WHEEL_RATE, SPEED_NAMES, X_RATE, Y_COORDINATES, Y_RATE)
@@ -33,18 +36,6 @@ MAX_STEPS, MAX_SPEED, MAX_RATE, MAX_POSITION = 2**31 - 1, 1e3, 1e3, 1e9
 # Steps per backend call (about 5 ms compiled, a NumPy step takes milliseconds): signals such
 # as Ctrl-C are handled between calls.
 _CHUNK = {'compiled': 500, 'numpy': 1}
-
-
-def _finite(name, value, bound=None, unit=''):
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise ValueError(f'{name} must be a real number, got {value!r}') from None
-    if not math.isfinite(value):
-        raise ValueError(f'{name} must be finite, got {value!r}')
-    if bound is not None and not abs(value) <= bound:
-        raise ValueError(f'{name} must be in [-{bound:.6g}, {bound:.6g}]{unit}, got {value!r}')
-    return value
 
 
 def points_of(P):
@@ -139,12 +130,14 @@ class Simulator:
 
     @property
     def time(self):
-        """Simulation time [s] since the last reset (steps times dt, no accumulated error)."""
+        """Simulation time [s] since the last reset: the end of the last :meth:`integrate` or
+        :meth:`trajectory` (0 if none) plus the steps since then times dt."""
         return self._time
 
     @property
     def steps(self):
-        """Number of steps taken since the last reset."""
+        """Number of fixed steps of dt (:meth:`step`) since the last reset (the adaptive
+        methods do not count here: their steps are in what they return)."""
         return self._steps
 
     @property
@@ -196,8 +189,8 @@ class Simulator:
         self._q5[:] = q5
         self._q[:], self._u[:] = q, u
         self._T[:] = 0.0
-        self._time = 0.0
-        self._steps = 0
+        self._time = self._time_base = 0.0
+        self._steps = self._steps_base = 0
 
     def _initial_state(self, speed=None, rear_wheel_rate=None, roll=0.0, steer=0.0,
                        roll_rate=0.0, steer_rate=0.0, yaw=0.0, x=0.0, y=0.0):
@@ -262,10 +255,7 @@ class Simulator:
         The dependent entries (q5 and u1, u2, u3, u5, u8) are recomputed from the constraints,
         q5 starting from the given value.  Time is not changed.
         """
-        q = np.asarray(q, dtype=float)
-        u = np.asarray(u, dtype=float)
-        if q.shape != (_NQ,) or u.shape != (_NQ,):
-            raise ValueError(f'q and u must have 8 entries, got {q.shape} and {u.shape}')
+        q, u = state_pair(q, u, _NQ)
         if not (np.all(np.isfinite(q)) and np.all(np.isfinite(u))):
             raise ValueError('q and u must be finite')
         yv = np.concatenate([q[_YQ], u[_IND]])
@@ -280,17 +270,7 @@ class Simulator:
     # ----------------------------------------------------------------------------------
     # stepping
 
-    @staticmethod
-    def _torques(roll_torque, rear_wheel_torque, steer_torque):
-        try:   # fast path for the usual case (step() is called at up to tens of kHz)
-            values = (float(roll_torque), float(rear_wheel_torque), float(steer_torque))
-            if math.isfinite(values[0] + values[1] + values[2]):
-                return values
-        except (TypeError, ValueError):
-            pass
-        return (_finite('roll_torque', roll_torque),
-                _finite('rear_wheel_torque', rear_wheel_torque),
-                _finite('steer_torque', steer_torque))
+    _torques = staticmethod(_torque_values)
 
     def step(self, n=1, roll_torque=0.0, rear_wheel_torque=0.0, steer_torque=0.0):
         """Advance n steps of dt with constant torques [N m].
@@ -303,13 +283,9 @@ class Simulator:
         KeyboardInterrupt (Ctrl-C) leaves the consistent state of the last whole step, with
         steps and time counting the steps done.
         """
-        if n.__class__ is not int and (isinstance(n, bool)
-                                       or not isinstance(n, (int, np.integer))):
-            raise ValueError(f'n must be an integer in [1, {MAX_STEPS}], got {n!r}')
-        if not 1 <= n <= MAX_STEPS:
-            raise ValueError(f'n must be an integer in [1, {MAX_STEPS}], got {n!r}')
+        n = step_count(n, MAX_STEPS)
         self._T[:] = self._torques(roll_torque, rear_wheel_torque, steer_torque)
-        err = self._advance(int(n))
+        err = self._advance(n)
         if err:
             # q and u were not updated: make them those of the last good state.
             _, q, u = self._consistent(self._y, self._q5)
@@ -332,18 +308,46 @@ class Simulator:
                 last[0], before = -1, (None if self._chunk > 1 else self._y.copy())
                 err, done = self._backend.step(self._dt, min(n, self._chunk))
                 self._steps, n, before, last[0] = self._steps + done, n - done, None, -1
-                self._time = self._steps * self._dt
+                self._time = self._time_base + (self._steps - self._steps_base) * self._dt
                 if err:
                     return err
             return 0
         except BaseException:
             self._steps += int(max(last[0], 0)) + (
                 before is not None and not np.array_equal(before, self._y))
-            self._time = self._steps * self._dt
+            self._time = self._time_base + (self._steps - self._steps_base) * self._dt
             err, q, u = self._consistent(self._y, self._q5.copy())
             if not err:
                 self._q[:], self._u[:] = q, u
             raise
+
+    def integrate(self, duration, rtol=1e-10, atol=1e-12, roll_torque=0.0,
+                  rear_wheel_torque=0.0, steer_torque=0.0):
+        """Advance by ``duration`` [s] with constant torques [N m], adaptively: Dormand-Prince
+        8(5,3) on the independent states, the constraints solved at every stage as in
+        :meth:`step`, each step's local error estimate within ``atol + rtol |y|``.  Returns an
+        :class:`~bicycle_sim.dynamics.adaptive.Result` (steps, rejections, evaluations).
+        ValueError for bad arguments (nothing changed); IntegrationError with the state and
+        time of the last accepted step.  See :mod:`bicycle_sim.dynamics.adaptive`."""
+        torques = self._torques(roll_torque, rear_wheel_torque, steer_torque)
+        return _adaptive.advance(self, span=duration, rtol=rtol, atol=atol, torques=torques)
+
+    def trajectory(self, times, rtol=1e-10, atol=1e-12, roll_torque=0.0,
+                   rear_wheel_torque=0.0, steer_torque=0.0):
+        """Return (q, u), arrays (len(times), 8), at the given absolute simulation times [s]
+        (non-decreasing, from :attr:`time`), from :meth:`integrate`'s dense output made
+        consistent with the constraints; the simulator ends at ``times[-1]``.  Errors as
+        integrate."""
+        torques = self._torques(roll_torque, rear_wheel_torque, steer_torque)
+        result = _adaptive.advance(self, times=times, rtol=rtol, atol=atol, torques=torques)
+        return result.q, result.u
+
+    def _moved(self, time):
+        """After an adaptive run: the time [s]; q, u from y; fixed steps counted from here."""
+        self._time, self._time_base, self._steps_base = time, time, self._steps
+        err, q, u = self._consistent(self._y, self._q5.copy())
+        if not err:
+            self._q[:], self._u[:] = q, u
 
     # ----------------------------------------------------------------------------------
     # evaluation
@@ -363,11 +367,7 @@ class Simulator:
     def _given_state(self, q, u):
         if q is None and u is None:
             return self._q, self._u
-        q = np.ascontiguousarray(q, dtype=float)
-        u = np.ascontiguousarray(u, dtype=float)
-        if q.shape != (_NQ,) or u.shape != (_NQ,):
-            raise ValueError(f'q and u must have 8 entries, got {q.shape} and {u.shape}')
-        return q, u
+        return state_pair(q, u, _NQ)
 
     def energy(self, q=None, u=None):
         """Total mechanical energy [J]: kinetic energy plus gravitational potential energy.

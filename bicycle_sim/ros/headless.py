@@ -23,8 +23,10 @@ from bicycle_sim.interface import settings as st, topics
 from bicycle_sim.loop.clock import ns_from_s, s_from_ns
 from bicycle_sim.loop.commands import NAMES
 from bicycle_sim.loop.simulation import SimulationLoop
+from bicycle_sim.ros import headless_adaptive
 from bicycle_sim.ros.messages import BicycleMessages, Snapshot
 from bicycle_sim.ros.record import RunRecorder
+from bicycle_sim.ros.sensors import imu_position, SensorOutput
 
 #: Simulated time [s] after which the recording's chunk is finished and flushed: a kill or a
 #: failed write (disk full) loses at most about this much of a run, however fast it runs.
@@ -88,7 +90,8 @@ def _torque_events(path, reader, limit):
     return events
 
 
-def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=True):
+def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=True,
+                     integrator='fixed', rtol=1e-10):
     """Run headless and record to output (.mcap); return a dict with what was done.
 
     overrides: settings (node parameter names) that differ from the defaults, e.g.
@@ -96,7 +99,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     The run ends at ``duration`` [s], at a fall or when the integration fails.  The recording
     is flushed every :data:`FLUSH_PERIOD` of simulated time; if writing it fails (disk full)
     the run stops there and RecordingError says ``writing PATH failed after N messages: ...``
-    (the file keeps those N messages, readable).
+    (the file keeps those N messages, readable).  integrator 'adaptive' records a torque-free
+    run from the dense output of DOP853 at ``rtol`` (:mod:`bicycle_sim.ros.headless_adaptive`).
     """
     settings = st.defaults()
     unknown = sorted(set(overrides or {}) - set(settings))
@@ -108,13 +112,19 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     settings['real_time_factor'] = 0.0   # as fast as possible
     st.check(settings)
     events = read_torques(torques, duration) if torques else []
+    headless_adaptive.check(integrator, settings, torques)
     sim = Simulator(st.resolve_bicycle(settings['bicycle']), dt=1.0 / settings['rate_hz'])
     messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'],
-                               settings['frame_prefix'])
+                               settings['frame_prefix'], imu_position(settings))
     loop = SimulationLoop(sim, settings, events=events)
+    if settings['sensors']:   # the simulated sensors' readings, recorded when due
+        SensorOutput(loop, settings, lambda *a: recorder.write(*a))   # (fixed step only)
     recorder = RunRecorder(output, sim, settings, 'simulate', 0,
                            topics.recorded(settings, headless=True), topics.absolute,
                            flush_every_ns=ns_from_s(FLUSH_PERIOD))
+    if integrator == 'adaptive':
+        return headless_adaptive.run(output, sim, settings, messages, recorder, duration, rtol,
+                                     progress)
 
     recorded_at = [None]
 
