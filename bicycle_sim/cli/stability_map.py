@@ -1,0 +1,105 @@
+"""``bicycle_sim stability-map``: weave and capsize speeds against one or two parameters.
+
+``bicycle_sim stability-map --vary NAME=START:STOP:COUNT [--vary NAME=START:STOP:COUNT]
+[--speeds START:STOP:COUNT] [--bicycle FILE] [--plot FILE.png] [--force] [--json]`` parses
+its arguments and delegates to :mod:`bicycle_sim.dynamics.stability_map`.
+"""
+
+import argparse
+import os
+import sys
+
+from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
+                                    json_text, run_verb)
+from bicycle_sim.dynamics import stability_map
+
+#: The verb (the module's name has an underscore, the verb a hyphen).
+VERB = 'stability-map'
+
+
+def parse_vary(text):
+    """Argparse type: ``NAME=START:STOP:COUNT`` -> (NAME, the COUNT values START..STOP)."""
+    try:
+        return stability_map.parameter_range(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def parse_speeds(text):
+    """Argparse type: ``START:STOP:COUNT`` [m/s] -> (START, STOP, COUNT), checked."""
+    parts = str(text).split(':')
+    try:
+        if len(parts) != 3:
+            raise ValueError
+        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f'{text!r} is not START:STOP:COUNT (numbers, COUNT '
+                                         'an integer; e.g. 0:10:201)') from None
+    try:
+        stability_map.speed_grid(start, stop, count)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(f'{text!r}: {exc}') from None
+    return start, stop, count
+
+
+def _plot_path(path):
+    """Argparse type for --plot: a .png file in an existing directory."""
+    if not str(path).lower().endswith('.png'):
+        raise argparse.ArgumentTypeError(f'{path!r} does not end in .png')
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise argparse.ArgumentTypeError(f'directory {directory!r} of {path!r} does not exist')
+    return path
+
+
+def run(args):
+    """Handler of the ``stability-map`` verb (``args`` from :func:`add_parser`); returns 0."""
+    if args.plot:   # before any work
+        check_output(args.plot, args.force, inputs=(args.bicycle,))
+    result = stability_map.stability_map(args.vary, args.bicycle, args.speeds)
+    if args.plot:
+        stability_map.plot(result, args.plot)
+    if args.json:
+        print(json_text(result, indent=None))
+    else:
+        print(stability_map.format_text(result))
+        if args.plot:
+            print(f'plot written to {args.plot}')
+    return 0
+
+
+def add_parser(subparsers):
+    """Register the ``stability-map`` verb on an argparse subparsers object; return it."""
+    parser = subparsers.add_parser(
+        VERB, help='weave and capsize speeds and the self-stable band against one or two '
+        'parameters', description=__doc__.splitlines()[0])
+    parser.add_argument('--vary', type=parse_vary, action='append', required=True,
+                        metavar='NAME=START:STOP:COUNT',
+                        help='a parameter of the bicycle (the names of its file: benchmark '
+                        'names for the default bicycle, e.g. c, lam, w, mB) and its COUNT '
+                        'values; once or twice (a map)')
+    parser.add_argument('--speeds', type=parse_speeds, default=(0.0, 10.0, 201),
+                        metavar='START:STOP:COUNT', help='the speed range [m/s] searched and '
+                        'its bracketing grid (0:10:201)')
+    parser.add_argument('--plot', type=_plot_path, default=None, metavar='FILE.png',
+                        help='write the map to this PNG file (not overwritten unless --force)')
+    add_force_argument(parser)
+    parser.add_argument('--json', action='store_true',
+                        help='print the result as JSON (keys vary, speeds, weave_speed, '
+                        'capsize_speed, stable_from, stable_to, stable_width, '
+                        'stable_intervals, problems, bicycle, parameters, parameterisation)')
+    add_bicycle_argument(parser)
+    parser.set_defaults(func=run)
+    return parser
+
+
+def main(argv=None):
+    """Run ``bicycle_sim stability-map`` with ``argv`` (after the verb); return the status."""
+    parser = argparse.ArgumentParser(prog='bicycle_sim')
+    add_parser(parser.add_subparsers(dest='command', required=True))
+    args = parser.parse_args([VERB] + list(sys.argv[1:] if argv is None else argv))
+    return run_verb(VERB, args.func, args)
+
+
+if __name__ == '__main__':
+    sys.exit(main())
