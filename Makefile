@@ -9,7 +9,7 @@ SPEED ?= 4.6
 CONTROLLER ?= 0
 FOXGLOVE_PORT ?= 0
 
-.PHONY: setup run test bench generate clean
+.PHONY: setup run test bench generate clean chromium-for-tests
 
 # The vendored interface packages (interfaces/) are generated into the venv where they do not
 # import (tools/build_interfaces.py; a few minutes on 2 cores the first time).
@@ -47,14 +47,34 @@ $(JS_STAMP): test/js/package.json test/js/package-lock.json
 		echo 'npm not found: not installing test/js (test/test_foxglove_decode.py skips)'; \
 	fi
 
+# Chromium for test/test_view.py (the `bicycle_sim view` page in a headless browser): installed
+# with apt-get where it is missing and we are root (quietly, never failing the build);
+# otherwise that test skips.
+chromium-for-tests:
+	@if command -v chromium >/dev/null 2>&1 || command -v chromium-browser >/dev/null 2>&1 \
+		|| command -v google-chrome >/dev/null 2>&1; then :; \
+	elif [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+		echo 'installing chromium (apt-get) for test/test_view.py'; \
+		{ DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null 2>&1 \
+		|| { apt-get update -qq >/dev/null 2>&1 && DEBIAN_FRONTEND=noninteractive \
+		apt-get install -y -qq chromium >/dev/null 2>&1; }; } \
+		|| echo 'chromium could not be installed: test/test_view.py skips its browser test'; \
+	else \
+		echo 'chromium not found: test/test_view.py skips its browser test'; \
+	fi
+
 # The whole suite; pytest's exit code 5 (no test selected) is not a failure.
-test: setup $(JS_STAMP)
+test: setup $(JS_STAMP) chromium-for-tests
 	$(PY) -m pytest -q test; rc=$$?; if [ $$rc -eq 5 ]; then rc=0; fi; exit $$rc
 
 bench: setup
 	$(PY) benchmarks/bench_core.py
+	$(PY) benchmarks/bench_build.py
 	$(PY) benchmarks/bench_node.py
 	$(PY) benchmarks/bench_lockstep.py
+	$(PY) benchmarks/bench_batch.py
+	$(PY) benchmarks/bench_sweep.py
+	$(PY) benchmarks/bench_envs.py
 
 clean:
 	rm -rf build install log .pytest_cache

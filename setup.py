@@ -10,12 +10,14 @@ setup(
     name=package_name,
     version='0.1.0',
     packages=find_packages(exclude=['test', 'benchmarks']),
-    package_data={package_name + '.dynamics': ['*.c']},
+    package_data={package_name + '.dynamics': ['*.c'],
+                  package_name + '.recording': ['view_page/*']},
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
         ('share/' + package_name + '/config', glob('config/*.yaml')),
         ('share/' + package_name + '/config/bicycles', glob('config/bicycles/*.yaml')),
+        ('share/' + package_name + '/config/sweeps', glob('config/sweeps/*.yaml')),
     ],
     install_requires=['setuptools'],
     zip_safe=False,
@@ -29,6 +31,11 @@ setup(
             'bicycle_sim = bicycle_sim.cli:main',
             'bicycle_sim_node = bicycle_sim.ros.node:main',
             'balance_controller = bicycle_sim.ros.controller_node:main',
+        ],
+        # Gymnasium's plugin group (loaded by Gymnasium 0.26-0.29; 1.x registers on import of
+        # bicycle_sim.envs): the name is the namespace, the function registers the envs.
+        'gymnasium.envs': [
+            'bicycle_sim = bicycle_sim.envs:register_envs',
         ],
     },
 )

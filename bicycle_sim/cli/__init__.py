@@ -1,5 +1,6 @@
-"""The ``bicycle_sim`` command: generate, simulate, analyze, replay, play, eig, urdf, demo.
+"""The ``bicycle_sim`` command (``bicycle_sim --help`` lists its verbs).
 
+Verbs: generate, simulate, analyze, replay, play, eig, urdf, demo, sweep, stability-map, view.
 One module per verb (as ros2cli does); each only parses arguments and delegates to plain
 functions that tests call directly.  ``play`` and ``demo`` parse their own arguments (they
 start ROS processes).
@@ -11,8 +12,10 @@ import sys
 from bicycle_sim.cli.common import finite_float, positive_float, run_verb  # noqa: F401
 from bicycle_sim.cli.simulate import format_summary, simulate_summary  # noqa: F401
 
-#: Verbs with an argparse subparser in their module: add_parser(subparsers), run(args).
-VERBS = ('generate', 'simulate', 'analyze', 'replay', 'eig', 'urdf')
+#: Modules of the verbs with an argparse subparser: add_parser(subparsers), run(args).  The
+#: module registers its verb's name (``stability_map`` registers ``stability-map``).
+VERBS = ('generate', 'simulate', 'analyze', 'replay', 'eig', 'urdf', 'sweep', 'stability_map',
+         'view')
 #: Verbs with their own argument parsers (they start ROS): verb -> help.
 DELEGATED = {
     'play': 'republish a recording on its topics (needs rclpy)',

@@ -140,4 +140,20 @@ def main(argv=None):
     from bicycle_sim.recording import runs
     print(f'\nrecorded {path}')
     print(analysis.format_summary(analysis.summarize(runs.load_run(path))))
+    print(f'see it ride in a browser: {view_command(path)}')
     return 0
+
+
+def view_command(path, program=None):
+    """The ``bicycle_sim view`` command that shows the recording ``path`` in a browser.
+
+    ``program`` is the command as this process was started (``sys.argv[0]``, e.g.
+    ``.venv/bin/bicycle_sim`` under ``make run``) when it is the ``bicycle_sim`` script, else
+    plain ``bicycle_sim``.
+    """
+    import os
+    import shlex
+    program = sys.argv[0] if program is None else program
+    if os.path.basename(program) != 'bicycle_sim':
+        program = 'bicycle_sim'
+    return f'{shlex.quote(program)} view {shlex.quote(str(path))} --open'
