@@ -71,7 +71,7 @@ def test_second_bicycle_against_bicycleparameters(browser):
     np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-8)
     # Critical speeds: the same root finding on the reference's eigenvalues.
     expected = linear.critical_speeds(lambda v: _reference_eigenvalues(values, [v])[0],
-                                      0.0, 10.0, stability.ROOT_GRID)
+                                      np.linspace(0.0, 10.0, stability.ROOT_GRID))
     assert expected['weave_speed'] is not None and expected['capsize_speed'] is not None
     assert result['weave_speed'] == pytest.approx(expected['weave_speed'], abs=1e-8)
     assert result['capsize_speed'] == pytest.approx(expected['capsize_speed'], abs=1e-8)

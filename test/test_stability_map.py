@@ -153,10 +153,24 @@ def test_critical_speeds_equal_those_of_eig_on_the_benchmark():
     sim = Simulator()
     form = sm.linear_form(sim)
     grid = np.linspace(0.0, 10.0, 201)
-    ours = sm.critical_speeds(form.eigenvalues, [float(v) for v in grid])
-    eig = linear.critical_speeds(sim.eigenvalues, 0.0, 10.0, 201)
+    ours = linear.critical_speeds(form.eigenvalues, grid)
+    eig = linear.critical_speeds(sim.eigenvalues, grid)
     assert ours['weave_speed'] == pytest.approx(eig['weave_speed'], abs=1e-12)
     assert ours['capsize_speed'] == pytest.approx(eig['capsize_speed'], abs=1e-12)
+
+
+def test_critical_speeds_pass_a_bracket_where_the_weave_pair_turns_real():
+    """The oscillatory pair's real part 3.2 - v changes sign in the bracket [2, 4], but the pair
+    is real on (2.9, 3.5), where Brent's first secant step lands (weave() is NaN there): no
+    weave crossing (the old search raised there); the capsize root at 2.5 is still found."""
+    def eig(v):
+        re = 3.2 - v
+        pair = [re, re] if 2.9 < v < 3.5 else [complex(re, 0.5), complex(re, -0.5)]
+        return np.array(pair + [-1.0, v - 2.5])
+
+    result = linear.critical_speeds(eig, [0.0, 2.0, 4.0])
+    assert result['weave_speed'] is None
+    assert result['capsize_speed'] == pytest.approx(2.5, abs=1e-12)
 
 
 @pytest.fixture(scope='module')

@@ -81,13 +81,15 @@ def weave_real_part(eig):
     return max(osc) if osc else float('nan')
 
 
-def critical_speeds(eigenvalue_function, lo=0.0, hi=10.0, n=201, xtol=1e-13):
-    """Find the weave and capsize speeds by root finding.
+def critical_speeds(eigenvalue_function, grid, xtol=1e-13):
+    """Find the weave and capsize speeds by root finding, bracketed on the speeds ``grid``.
 
-    weave: the speed at which the real part of the weave (oscillatory) pair crosses from
-    positive to negative; capsize: the lowest speed above it at which a real eigenvalue crosses
-    zero to positive (a root of det(J), the product of the eigenvalues).  Returns a dict with
-    'weave_speed' and 'capsize_speed' (None where no crossing is found in [lo, hi]).
+    weave: the speed at which the largest real part of the oscillatory eigenvalues crosses from
+    positive to negative (a bracket in which the weave pair turns into two real eigenvalues is
+    no such crossing: the search goes on); capsize: the lowest speed above it (above the grid's
+    start without one) at which det(J), the product of the eigenvalues, crosses zero to
+    negative (a real eigenvalue crosses zero to positive).  Returns a dict with 'weave_speed'
+    and 'capsize_speed' [m/s] (None where no crossing is found on the grid).
     """
     from scipy.optimize import brentq
 
@@ -97,19 +99,24 @@ def critical_speeds(eigenvalue_function, lo=0.0, hi=10.0, n=201, xtol=1e-13):
     def det(v):
         return float(np.prod(eigenvalue_function(v)).real)
 
-    speeds = np.linspace(lo, hi, n)
-    wv = [weave(v) for v in speeds]
-    dv = [det(v) for v in speeds]
+    grid = [float(v) for v in grid]
+    wv = [weave(v) for v in grid]
+    dv = [det(v) for v in grid]
     result = {'weave_speed': None, 'capsize_speed': None}
-    for i in range(n - 1):
+    for i in range(len(grid) - 1):
         if wv[i] > 0 and wv[i + 1] <= 0:
-            result['weave_speed'] = brentq(weave, speeds[i], speeds[i + 1], xtol=xtol,
-                                           rtol=1e-15)
-            break
-    start = result['weave_speed'] if result['weave_speed'] is not None else lo
-    for i in range(n - 1):
-        if speeds[i + 1] > start and dv[i] > 0 and dv[i + 1] <= 0:
-            result['capsize_speed'] = brentq(det, max(speeds[i], start), speeds[i + 1],
-                                             xtol=xtol, rtol=1e-15)
+            try:
+                result['weave_speed'] = brentq(weave, grid[i], grid[i + 1], xtol=xtol,
+                                               rtol=1e-15)
+                break
+            except ValueError:   # the pair is real somewhere inside: weave() is NaN there
+                continue
+    start = result['weave_speed'] if result['weave_speed'] is not None else grid[0]
+    for i in range(len(grid) - 1):
+        if grid[i + 1] > start and dv[i] > 0 and dv[i + 1] <= 0:
+            low = max(grid[i], start)
+            if det(low) <= 0:   # det crossed below the weave speed, in the same bracket
+                continue
+            result['capsize_speed'] = brentq(det, low, grid[i + 1], xtol=xtol, rtol=1e-15)
             break
     return result

@@ -57,7 +57,7 @@ def analyze(parameters=None, speeds=None):
         return memo[v]
 
     values = np.array([eig(v) for v in speeds])
-    critical = linear.critical_speeds(eig, float(speeds[0]), float(speeds[-1]), ROOT_GRID)
+    critical = linear.critical_speeds(eig, np.linspace(speeds[0], speeds[-1], ROOT_GRID))
     if parameters is None or isinstance(parameters, (str, os.PathLike)):
         source = None if parameters is None else str(parameters)
     else:

@@ -19,8 +19,9 @@ only: the linearised Carvallo-Whipple bicycle is M q'' + v C1 q' + (g K0 + v^2 K
 exactly.  That form is checked at every point against a third exact linearisation, at
 :data:`CHECK_SPEED` (to :data:`CHECK_TOLERANCE` relative; measured about 1e-16 on the
 benchmark); a point that fails it is reported with the reason instead of numbers.  The weave
-and capsize speeds are found as ``bicycle_sim eig`` finds them (:func:`critical_speeds`:
-Brent's method bracketed on the COUNT speeds), and the self-stable band, the speeds at which
+and capsize speeds are found as ``bicycle_sim eig`` finds them
+(:func:`bicycle_sim.dynamics.linearisation.critical_speeds`: Brent's method bracketed on the
+COUNT speeds), and the self-stable band, the speeds at which
 every eigenvalue has a negative real part, from the sign changes of the largest real part on
 the same grid, each end refined by Brent's method (the band is cut at the ends of the speed
 range).
@@ -42,7 +43,7 @@ from bicycle_sim.dynamics import linearisation as linear
 from bicycle_sim.errors import BuildError, IntegrationError, ParameterError
 
 __all__ = ['CHECK_SPEED', 'CHECK_TOLERANCE', 'LinearForm', 'MAX_POINTS', 'MAX_SPEEDS',
-           'bicycle_values', 'critical', 'critical_speeds', 'format_text', 'linear_form',
+           'bicycle_values', 'critical', 'format_text', 'linear_form',
            'parameter_range', 'plot', 'speed_grid', 'stability_map']
 
 #: Speed [m/s] of the third linearisation that checks the quadratic form of A(v).
@@ -117,7 +118,7 @@ def critical(form, speeds):
     def margin(v):
         return float(np.max(eig(v).real))
 
-    result = critical_speeds(eig, grid)
+    result = linear.critical_speeds(eig, grid, xtol=XTOL)
     stable = [margin(v) < 0.0 for v in grid]
     intervals, start = [], grid[0] if stable[0] else None
     for i in range(len(grid) - 1):
@@ -130,47 +131,6 @@ def critical(form, speeds):
     if start is not None and stable[-1]:
         intervals.append([start, grid[-1]])
     result['stable_intervals'] = intervals
-    return result
-
-
-def critical_speeds(eig, grid):
-    """The weave and capsize speeds of ``eig(v)`` (sorted eigenvalues) bracketed on ``grid``.
-
-    The definitions of :func:`bicycle_sim.dynamics.linearisation.critical_speeds` (weave: the
-    oscillatory pair's largest real part crosses zero to negative; capsize: the lowest speed
-    above it, or above the range's start without one, at which det(A) crosses zero to
-    negative), which this equals wherever that finds them, but also where the weave pair
-    turns into two real eigenvalues inside a bracket (then no oscillatory pair crosses the
-    imaginary axis there: that bracket is not a weave crossing and the search goes on).
-    Returns {'weave_speed', 'capsize_speed'} [m/s] or None.
-    """
-    from scipy.optimize import brentq
-
-    def weave(v):
-        return linear.weave_real_part(eig(v))
-
-    def det(v):
-        return float(np.prod(eig(v)).real)
-
-    wv = [weave(v) for v in grid]
-    dv = [det(v) for v in grid]
-    result = {'weave_speed': None, 'capsize_speed': None}
-    for i in range(len(grid) - 1):
-        if wv[i] > 0 and wv[i + 1] <= 0:
-            try:
-                result['weave_speed'] = brentq(weave, grid[i], grid[i + 1], xtol=XTOL,
-                                               rtol=1e-15)
-                break
-            except ValueError:   # the pair is real somewhere inside: weave() is NaN there
-                continue
-    start = result['weave_speed'] if result['weave_speed'] is not None else grid[0]
-    for i in range(len(grid) - 1):
-        if grid[i + 1] > start and dv[i] > 0 and dv[i + 1] <= 0:
-            low = max(grid[i], start)
-            if det(low) <= 0:   # det crossed below the weave speed, in the same bracket
-                continue
-            result['capsize_speed'] = brentq(det, low, grid[i + 1], xtol=XTOL, rtol=1e-15)
-            break
     return result
 
 
