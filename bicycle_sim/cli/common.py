@@ -122,3 +122,13 @@ def run_verb(command, func, args):
         where = f'{exc.filename}: ' if exc.filename else ''
         print(f'bicycle_sim {command}: error: {where}{exc.strerror or exc}', file=sys.stderr)
         return 2
+
+
+def png_path(path):
+    """Argparse type for --plot: a .png file in an existing directory."""
+    if not str(path).lower().endswith('.png'):
+        raise argparse.ArgumentTypeError(f'{path!r} does not end in .png')
+    directory = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(directory):
+        raise argparse.ArgumentTypeError(f'directory {directory!r} of {path!r} does not exist')
+    return path

@@ -6,13 +6,12 @@ parses its arguments and delegates to :mod:`bicycle_sim.dynamics.stability`.
 
 import argparse
 import math
-import os
 import sys
 
 import numpy as np
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    json_text, run_verb)
+                                    json_text, png_path, run_verb)
 from bicycle_sim.dynamics import stability
 
 #: Most speeds one command evaluates (about 1 ms each).
@@ -59,16 +58,6 @@ def parse_speeds(text):
     return start + step * np.arange(count)
 
 
-def _check_plot_path(path):
-    """Argparse type for --plot: a .png file in an existing directory."""
-    if not str(path).lower().endswith('.png'):
-        raise argparse.ArgumentTypeError(f'{path!r} does not end in .png')
-    directory = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise argparse.ArgumentTypeError(f'directory {directory!r} of {path!r} does not exist')
-    return path
-
-
 def run(args):
     """Handler of the ``eig`` verb (``args`` from :func:`add_parser`); returns 0."""
     if args.plot:   # before any work
@@ -93,7 +82,7 @@ def add_parser(subparsers):
     eig.add_argument('--speeds', type=parse_speeds, default='0:10:0.01',
                      metavar='START:STOP:STEP', help='speeds [m/s] (0:10:0.01); the weave and '
                      'capsize speeds are searched in [START, STOP]')
-    eig.add_argument('--plot', type=_check_plot_path, default=None, metavar='FILE.png',
+    eig.add_argument('--plot', type=png_path, default=None, metavar='FILE.png',
                      help='write the Meijaard 2007 Fig. 3 style plot to this PNG file (not '
                      'overwritten unless --force)')
     add_force_argument(eig)

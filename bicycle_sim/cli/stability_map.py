@@ -6,11 +6,10 @@ its arguments and delegates to :mod:`bicycle_sim.dynamics.stability_map`.
 """
 
 import argparse
-import os
 import sys
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    json_text, run_verb)
+                                    json_text, png_path, run_verb)
 from bicycle_sim.dynamics import stability_map
 
 #: The verb (the module's name has an underscore, the verb a hyphen).
@@ -42,16 +41,6 @@ def parse_speeds(text):
     return start, stop, count
 
 
-def _plot_path(path):
-    """Argparse type for --plot: a .png file in an existing directory."""
-    if not str(path).lower().endswith('.png'):
-        raise argparse.ArgumentTypeError(f'{path!r} does not end in .png')
-    directory = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(directory):
-        raise argparse.ArgumentTypeError(f'directory {directory!r} of {path!r} does not exist')
-    return path
-
-
 def run(args):
     """Handler of the ``stability-map`` verb (``args`` from :func:`add_parser`); returns 0."""
     if args.plot:   # before any work
@@ -81,7 +70,7 @@ def add_parser(subparsers):
     parser.add_argument('--speeds', type=parse_speeds, default=(0.0, 10.0, 201),
                         metavar='START:STOP:COUNT', help='the speed range [m/s] searched and '
                         'its bracketing grid (0:10:201)')
-    parser.add_argument('--plot', type=_plot_path, default=None, metavar='FILE.png',
+    parser.add_argument('--plot', type=png_path, default=None, metavar='FILE.png',
                         help='write the map to this PNG file (not overwritten unless --force)')
     add_force_argument(parser)
     parser.add_argument('--json', action='store_true',
