@@ -43,7 +43,7 @@ def test_eigenvalues_match_meijaard_table2(sim, speed):
 
 
 def test_weave_and_capsize_speeds(sim):
-    speeds = critical_speeds(sim.eigenvalues)
+    speeds = critical_speeds(sim.eigenvalues, np.linspace(0.0, 10.0, 201))
     assert abs(speeds['weave_speed'] - WEAVE_SPEED) < 1e-8
     assert abs(speeds['capsize_speed'] - CAPSIZE_SPEED) < 1e-8
 

@@ -15,7 +15,7 @@ sympy, Python or the C compiler change:
     constrained accelerations, RK4 stepping; then the adaptive integrator, the batch engine and
     the sensors), concatenated into ``model.c`` and compiled as a shared library that
     :class:`bicycle_sim.dynamics.backend.CompiledBackend` loads with :mod:`ctypes`.  The
-    compiled key (:func:`compiled_key`) adds the compiler and its flags to the model key.
+    compiled key adds the compiler and its flags (:mod:`bicycle_sim.dynamics.cbuild`).
 
 The cache directory is ``$BICYCLE_SIM_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/bicycle_sim``,
 else ``~/.cache/bicycle_sim``.  The expressions live in ``<model key>/``, the library and its
@@ -24,8 +24,8 @@ beside it, with a ``manifest.json`` of the sha256 of every file, and renamed int
 atomically.  Before anything is loaded the unit is checked against its manifest; a mismatch is
 rebuilt with a warning naming the file.  A cache directory not owned by the user, writable by
 group or others, or that cannot be written when a build is needed, is refused with a warning
-and a private temporary cache (mode 0700) is used for the rest of the process.  Nothing here
-imports sympy unless the cache must be built.
+and a private temporary cache (mode 0700) is used for the rest of the process.  sympy is
+imported only to build the cache.
 """
 
 import atexit
@@ -45,6 +45,7 @@ import tempfile
 import time
 import warnings
 
+from bicycle_sim.dynamics import cbuild
 from bicycle_sim.errors import BuildError
 
 PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
@@ -54,10 +55,12 @@ PACKAGE_DIR = pathlib.Path(__file__).resolve().parent
 RUNTIME_SOURCES = tuple(PACKAGE_DIR / name
                         for name in ('runtime.c', 'adaptive.c', 'batch.c', 'sensors.c'))
 #: Files whose contents define the generated code.
-_KEY_SOURCES = (PACKAGE_DIR / 'model.py', pathlib.Path(__file__).resolve(), *RUNTIME_SOURCES)
+#: Digest of the Python that defines the expressions, as this process imported it (a process
+#: that imported them before an edit generates what it imported, under the key of that).
+_PY_DIGEST = hashlib.sha256(b''.join((PACKAGE_DIR / n).read_bytes() for n in (
+    'model.py', 'codegen.py', 'cbuild.py'))).digest()
 #: Version of the model's formulation (recorded in runs); bump with any change of meaning.
 MODEL_VERSION = 1
-CFLAGS = ('-O2', '-fPIC', '-shared', '-std=c99', '-fno-math-errno')
 
 
 def cache_root():
@@ -94,10 +97,10 @@ def _compiler_identity(compiler):
 
 
 def model_key():
-    """Key of the generated expressions: sources, sympy version and Python version."""
+    """Key of the generated expressions: their Python sources, sympy and Python versions (not
+    the C runtime: editing that recompiles without deriving again)."""
     digest = hashlib.sha256(str(MODEL_VERSION).encode())
-    for path in _KEY_SOURCES:
-        digest.update(path.read_bytes())
+    digest.update(_PY_DIGEST)
     # The generated code reads the parameters in this order.
     from bicycle_sim.dynamics.tables import MOORE_PARAMETERS
     digest.update(' '.join(MOORE_PARAMETERS).encode())
@@ -107,10 +110,12 @@ def model_key():
 
 
 def compiled_key(compiler):
-    """Key of the compiled library: the model key plus compiler identity and flags."""
+    """Key of the compiled library: the model key, the C runtime, compiler identity and flags."""
     digest = hashlib.sha256(model_key().encode())
+    for path in RUNTIME_SOURCES:
+        digest.update(path.read_bytes())
     digest.update(_compiler_identity(compiler).encode())
-    digest.update(' '.join(CFLAGS).encode())
+    digest.update(' '.join(cbuild.compile_flags(compiler)).encode())
     digest.update(platform.machine().encode())
     return digest.hexdigest()[:16]
 
@@ -139,23 +144,50 @@ def _expression_sets(model):
         'energy': ('pqu', [('E', [model.energy])]),
         'geometry': ('pq', [('P', [c for name in model.points for c in model.points[name]]),
                             ('R', [c for name in model.frames for c in model.frames[name]])]),
+        # The IMU (bicycle_sim.dynamics.imu): inputs also the accelerations a (u1'..u8') and
+        # the sensor's offset s from the rear wheel centre (rear frame C components).
+        'imu': ('pquas', _imu_outputs(model)),
     }
 
 
-def generate_sources(model):
-    """Return (C source of the expressions, Python source of the expressions)."""
+#: The IMU expressions' extra inputs: u1'..u8' (array a), the offset (array s).
+IMU_ACCELERATION_NAMES, IMU_OFFSET_NAMES = tuple(f'ud{i}' for i in range(1, 9)), ('s1', 's2', 's3')
+
+
+def _imu_outputs(model):
+    """The rear frame's angular velocity in N and the specific force (acceleration in N minus
+    gravity; u' the symbols ud1..ud8) of do + s1 c1 + s2 c2 + s3 c3, in C components."""
     import sympy as sm
-    from sympy.printing.c import C99CodePrinter
+    N, A, C = model._frame['N'], model._frame['A'], model._frame['C']
+    s = sm.symbols(IMU_OFFSET_NAMES)
+    do = model._point['do']
+    point = do.locatenew('imu', s[0] * C['1'] + s[1] * C['2'] + s[2] * C['3'])
+    point.v2pt_theory(do, N, C)
+    force = point.acc(N) - model._par['g'] * A['3']   # gravity is +g a3 (down)
+    udot = {u.diff(model._t): a for u, a in zip(model._u_t, sm.symbols(IMU_ACCELERATION_NAMES))}
+    return [('omega', list(model._plain(C.ang_vel_in(N).to_matrix(C)))),
+            ('force', list(model._plain(force.to_matrix(C).xreplace(udot))))]
+
+
+def generate_sources(model, cse_optimizations=None, cprinter=None):
+    """Return (C source of the expressions, Python source of the expressions).
+
+    Common subexpressions are eliminated without sympy's 'basic' preprocessing (it took nine
+    tenths of the generation and left 4 % more operations).  ``cse_optimizations`` and
+    ``cprinter`` (default :func:`cbuild.c_printer`) let benchmarks rebuild
+    the previous formulation ('basic', sympy's C99 printer) as their baseline."""
+    import sympy as sm
     from sympy.printing.pycode import PythonCodePrinter
 
-    cprinter = C99CodePrinter()
+    cprinter = cprinter or cbuild.c_printer(model.q)
     pyprinter = PythonCodePrinter({'fully_qualified_modules': False})
     origin = 'Generated by bicycle_sim.dynamics.codegen from bicycle_sim/dynamics/model.py.'
     c_parts = [f'/* {origin} */',
                '#include <math.h>', '']
     py_parts = [f'"""{origin}"""', '',
                 '# The names sin, cos and sqrt are supplied by the loader (math or cmath).', '']
-    arrays = {'p': model.p, 'q': model.q, 'u': model.u, 'T': model.T}
+    arrays = {'p': model.p, 'q': model.q, 'u': model.u, 'T': model.T,
+              'a': sm.symbols(IMU_ACCELERATION_NAMES), 's': sm.symbols(IMU_OFFSET_NAMES)}
     for func, (args, outputs) in _expression_sets(model).items():
         exprs = [sm.sympify(e) for _, group in outputs for e in group]
         free = set().union(*(e.free_symbols for e in exprs))
@@ -163,36 +195,25 @@ def generate_sources(model):
         if unknown:
             raise RuntimeError(f'{func}: unexpected symbols {sorted(map(str, unknown))}')
         replacements, reduced = sm.cse(exprs, symbols=sm.numbered_symbols('x'),
-                                       optimizations='basic')
-        outs = [name for name, _ in outputs]
+                                       optimizations=cse_optimizations)
         # Unpack the array inputs into named locals.
-        c_args = ', '.join([f'const double *{a}' for a in args] + [f'double *{o}' for o in outs])
-        c_lines = [f'static void expr_{func}({c_args})', '{']
         py_lines = [f'def {func}({", ".join(args)}):']
+        used = [(a, i, s) for a in args for i, s in enumerate(arrays[a]) if s in free]
         for a in args:
-            syms = arrays[a]
-            used = [(i, s) for i, s in enumerate(syms) if s in free]
-            for i, s in used:
-                c_lines.append(f'    const double {s} = {a}[{i}];')
-            if used:
-                py_lines.append(f'    {", ".join(str(s) for _, s in used)}, = '
-                                f'{", ".join(f"{a}[{i}]" for i, _ in used)},')
-        for sym, expr in replacements:
-            c_lines.append(f'    const double {sym} = {cprinter.doprint(expr)};')
-            py_lines.append(f'    {sym} = {pyprinter.doprint(expr)}')
+            names = [(i, s) for b, i, s in used if b == a]
+            if names:
+                py_lines.append(f'    {", ".join(str(s) for _, s in names)}, = '
+                                f'{", ".join(f"{a}[{i}]" for i, _ in names)},')
+        py_lines += [f'    {sym} = {pyprinter.doprint(expr)}' for sym, expr in replacements]
         k = 0
         py_out = []
         for name, group in outputs:
-            vals = []
-            for j in range(len(group)):
-                e = reduced[k]
-                k += 1
-                c_lines.append(f'    {name}[{j}] = {cprinter.doprint(e)};')
-                vals.append(pyprinter.doprint(e))
-            py_out.append('[' + ', '.join(vals) + ']')
-        c_lines.append('}')
+            py_out.append('[' + ', '.join(pyprinter.doprint(e)
+                                          for e in reduced[k:k + len(group)]) + ']')
+            k += len(group)
         py_lines.append(f'    return {", ".join(py_out)},')
-        c_parts += c_lines + ['']
+        c_parts += cbuild.c_functions(func, args, outputs, used, (replacements, reduced),
+                                      cprinter)
         py_parts += py_lines + ['', '']
     return '\n'.join(c_parts), '\n'.join(py_parts)
 
@@ -240,7 +261,7 @@ def _fall_back(root, reason):
     private = _private_cache()
     warnings.warn(f'bicycle_sim: the code cache directory {root} {reason}; not using it. '
                   f'Using a private temporary cache {private} for this process instead (the '
-                  'model is rebuilt, about 20 s). Fix the directory (chown, chmod go-w) or '
+                  'model is rebuilt, about 10 s). Fix the directory (chown, chmod go-w) or '
                   'set BICYCLE_SIM_CACHE_DIR.', RuntimeWarning, stacklevel=3)
     return private
 
@@ -393,7 +414,8 @@ def _build_library(directory, compiler, lib_name, verbose):
     parts += [path.read_bytes() for path in RUNTIME_SOURCES]
     source.write_bytes(b'\n'.join(parts))
     start = time.perf_counter()
-    cmd = [compiler, *CFLAGS, '-o', str(directory / lib_name), str(source), '-lm']
+    flags = cbuild.compile_flags(compiler)
+    cmd = [compiler, *flags, '-o', str(directory / lib_name), str(source), '-lm']
     proc = subprocess.run(cmd, capture_output=True, text=True)
     if proc.returncode != 0:
         raise BuildError(f'compiling {source} failed ({" ".join(cmd)}):\n{proc.stderr}')

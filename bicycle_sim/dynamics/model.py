@@ -303,5 +303,13 @@ class WhippleModel:
         self.frames = {name: self._plain(N.dcm(self._frame[name])) for name in FRAMES}
 
     def _plain(self, expr: sm.Basic) -> sm.Basic:
-        """Return ``expr`` with q' replaced by u and q, u, T by plain symbols."""
-        return sm.sympify(expr).subs(self._qdot_to_u).xreplace(self._to_plain)
+        """Return ``expr`` with q' replaced by u and q, u, T by plain symbols.
+
+        The derivatives q' occur as whole subtrees, so the structural ``xreplace`` gives the
+        same expressions as ``subs`` in a fraction of the time (``subs`` took two thirds of the
+        derivation); anything else that is differentiated (a second derivative) takes
+        ``subs``."""
+        expr = sm.sympify(expr).xreplace(self._qdot_to_u)
+        if expr.has(sm.Derivative):
+            expr = expr.subs(self._qdot_to_u)
+        return expr.xreplace(self._to_plain)

@@ -1,6 +1,7 @@
 /*
  * Runtime of the compiled bicycle model.  Appended to the generated expressions
- * (expr_holonomic, expr_constraints, expr_dynamics, expr_energy, expr_geometry)
+ * (expr_holonomic, expr_constraints, expr_dynamics, expr_energy, expr_geometry, each also
+ * as expr_<set>_t(tq, ...), which reads the sines and cosines of the coordinates from tq)
  * by bicycle_sim.dynamics.codegen; NumpyBackend in bicycle_sim/dynamics/backend.py is the
  * same algorithm in Python.
  *
@@ -37,23 +38,65 @@ static const int YQ[7] = {0, 1, 2, 3, 5, 6, 7}; /* q index of y[0..6] */
 #define SINGULAR_GATE 3.0
 #define ACCURACY_TOL 5e-7
 
-int bs_solve_pitch(const double *p, double *q)
+/* The sines and cosines of the coordinates are computed once per state (hoisted out of the
+ * generated functions, whose expr_<set>_t variants read them from tq[2 i], tq[2 i + 1] for
+ * q[i]): those of yaw, roll and steer once, that of the pitch once per Newton iteration.
+ * The hoisted ones must be all the hot functions read (checked when compiling). */
+#define HOT_TRIG ((1 << 2) | (1 << 3) | (1 << 4) | (1 << 6)) /* q3, q4, q5, q7 */
+typedef char hot_trig_covers_holonomic[(EXPR_HOLONOMIC_TRIG & ~HOT_TRIG) ? -1 : 1];
+typedef char hot_trig_covers_constraints[(EXPR_CONSTRAINTS_TRIG & ~HOT_TRIG) ? -1 : 1];
+typedef char hot_trig_covers_dynamics[(EXPR_DYNAMICS_TRIG & ~HOT_TRIG) ? -1 : 1];
+
+static void set_trig(double *tq, const double *q, int i)
+{
+    const double angle = q[i]; /* read once: tq may alias q, which would keep the compiler */
+    tq[2 * i] = sin(angle);    /* from computing sin and cos with one sincos call */
+    tq[2 * i + 1] = cos(angle);
+}
+
+/* Newton's method on the pitch q[4]; tq holds the sines and cosines of q3, q4, q7 and
+ * receives those of the solved pitch. */
+static int solve_pitch_trig(const double *p, double *q, double *tq)
 {
     double h[2];
+    set_trig(tq, q, 4);
     for (int it = 0; it < NEWTON_MAX_ITER; ++it) {
-        expr_holonomic(p, q, h);
+        expr_holonomic_t(tq, p, q, h);
         if (!isfinite(h[0]) || !isfinite(h[1]) || h[1] == 0.0)
             return 1;
         double step = h[0] / h[1];
         q[4] -= step;
-        if (fabs(step) < NEWTON_STEP_TOL)
+        if (fabs(step) < NEWTON_STEP_TOL) {
+            /* sin and cos of the pitch after this last step, to first order in the step
+             * (|step| < 1e-10: the terms left out are below step^2 / 2 < 1e-20). */
+            double s = tq[8], c = tq[9];
+            tq[8] = s - c * step;
+            tq[9] = c + s * step;
             return isfinite(q[4]) ? 0 : 1;
+        }
+        set_trig(tq, q, 4);
     }
     return 1;
 }
 
-/* LU factorisation with partial pivoting of the n x n row-major matrix a (in place). */
-static int lu_factor(double *a, int n, int *piv)
+/* Trigonometric functions of yaw, roll and steer. */
+static void set_hot_trig(double *tq, const double *q)
+{
+    set_trig(tq, q, 2);
+    set_trig(tq, q, 3);
+    set_trig(tq, q, 6);
+}
+
+int bs_solve_pitch(const double *p, double *q)
+{
+    double tq[2 * NQ];
+    set_hot_trig(tq, q);
+    return solve_pitch_trig(p, q, tq);
+}
+
+/* LU factorisation with partial pivoting of the n x n row-major matrix a (in place).  Always
+ * inlined (like lu_solve), so that the callers' constant sizes (5, 3) unroll the loops. */
+static inline __attribute__((always_inline)) int lu_factor(double *a, int n, int *piv)
 {
     for (int k = 0; k < n; ++k) {
         int m = k;
@@ -81,7 +124,8 @@ static int lu_factor(double *a, int n, int *piv)
     return 0;
 }
 
-static void lu_solve(const double *a, int n, const int *piv, double *x)
+static inline __attribute__((always_inline)) void lu_solve(const double *a, int n,
+                                                            const int *piv, double *x)
 {
     /* The row swaps were applied to whole rows of a: permute x first, then substitute. */
     for (int k = 0; k < n; ++k) {
@@ -103,6 +147,7 @@ typedef struct {
     double Ad[ND * ND]; /* LU of the dependent columns of A */
     int piv[ND];
     double Bm[ND * NI]; /* ud = Bm ui */
+    double tq[2 * NQ];  /* sines and cosines of q3, q4, q5, q7 (see HOT_TRIG) */
 } constraint_solution;
 
 /* Fill q from y (solving q5) and u (solving the dependent speeds). */
@@ -111,11 +156,12 @@ static int full_state(const double *p, const double *y, double *q, double *u,
 {
     for (int i = 0; i < 7; ++i)
         q[YQ[i]] = y[i];
-    int err = bs_solve_pitch(p, q);
+    set_hot_trig(cs->tq, q);
+    int err = solve_pitch_trig(p, q, cs->tq);
     if (err)
         return err;
     double A[ND * NQ];
-    expr_constraints(p, q, A);
+    expr_constraints_t(cs->tq, p, q, A);
     for (int i = 0; i < ND; ++i)
         for (int j = 0; j < ND; ++j)
             cs->Ad[i * ND + j] = A[i * NQ + DEP[j]];
@@ -140,66 +186,64 @@ static int full_state(const double *p, const double *y, double *q, double *u,
     return 0;
 }
 
-/* Accelerations u'[8] at the consistent state (q, u) with torques T. */
+/* Accelerations u'[8] at the consistent state (q, u) with torques T; cs is full_state's at
+ * this q (its tq included).  With the speeds in the
+ * order ORDER (independent, then dependent) Cm = [I; Bm] and c = [0; cd], so the products
+ * skip the identity and the zeros: r = F - M[:, dep] cd, MC = M[:, ind] + M[:, dep] Bm,
+ * Mr = MC[ind] + Bm^T MC[dep], Mr x = r[ind] + Bm^T r[dep]. */
 static int accelerations(const double *p, const double *q, const double *u, const double *T,
                          const constraint_solution *cs, double *ud)
 {
+    static const int ORDER[NQ] = {3, 5, 6, 0, 1, 2, 4, 7}; /* IND, then DEP */
     double M[NQ * NQ], F[NQ], b[ND];
-    expr_dynamics(p, q, u, T, M, F, b);
+    expr_dynamics_t(cs->tq, p, q, u, T, M, F, b);
+    double Mp[NQ][NQ]; /* M reordered; only its upper triangle is generated */
     for (int i = 0; i < NQ; ++i)
-        for (int j = 0; j < i; ++j)
-            M[i * NQ + j] = M[j * NQ + i];
-    /* c: dependent rows -Ad^-1 b, independent rows 0. */
-    double c[NQ] = {0};
-    double cd[ND];
+        for (int j = 0; j < NQ; ++j) {
+            int a = ORDER[i], c = ORDER[j];
+            Mp[i][j] = a <= c ? M[a * NQ + c] : M[c * NQ + a];
+        }
+    double cd[ND]; /* c: dependent rows -Ad^-1 b, independent rows 0 */
     for (int i = 0; i < ND; ++i)
         cd[i] = -b[i];
     lu_solve(cs->Ad, ND, cs->piv, cd);
-    for (int i = 0; i < ND; ++i)
-        c[DEP[i]] = cd[i];
-    /* Cm (8 x 3): independent rows identity, dependent rows Bm. */
-    double Cm[NQ * NI] = {0};
-    for (int k = 0; k < NI; ++k)
-        Cm[IND[k] * NI + k] = 1.0;
-    for (int i = 0; i < ND; ++i)
-        for (int k = 0; k < NI; ++k)
-            Cm[DEP[i] * NI + k] = cs->Bm[i * NI + k];
-    /* r = F - M c; MC = M Cm. */
-    double r[NQ], MC[NQ * NI];
+    double r[NQ], MC[NQ][NI];
     for (int i = 0; i < NQ; ++i) {
-        double s = F[i];
-        for (int j = 0; j < NQ; ++j)
-            s -= M[i * NQ + j] * c[j];
+        double s = F[ORDER[i]];
+        for (int d = 0; d < ND; ++d)
+            s -= Mp[i][NI + d] * cd[d];
         r[i] = s;
         for (int k = 0; k < NI; ++k) {
-            double t = 0.0;
-            for (int j = 0; j < NQ; ++j)
-                t += M[i * NQ + j] * Cm[j * NI + k];
-            MC[i * NI + k] = t;
+            double t = Mp[i][k];
+            for (int d = 0; d < ND; ++d)
+                t += Mp[i][NI + d] * cs->Bm[d * NI + k];
+            MC[i][k] = t;
         }
     }
     double Mr[NI * NI], x[NI];
     int piv[NI];
     for (int k = 0; k < NI; ++k) {
-        double s = 0.0;
-        for (int i = 0; i < NQ; ++i)
-            s += Cm[i * NI + k] * r[i];
+        double s = r[k];
+        for (int d = 0; d < ND; ++d)
+            s += cs->Bm[d * NI + k] * r[NI + d];
         x[k] = s;
         for (int l = 0; l < NI; ++l) {
-            double t = 0.0;
-            for (int i = 0; i < NQ; ++i)
-                t += Cm[i * NI + k] * MC[i * NI + l];
+            double t = MC[k][l];
+            for (int d = 0; d < ND; ++d)
+                t += cs->Bm[d * NI + k] * MC[NI + d][l];
             Mr[k * NI + l] = t;
         }
     }
     if (lu_factor(Mr, NI, piv))
         return 3;
     lu_solve(Mr, NI, piv, x);
-    for (int i = 0; i < NQ; ++i) {
-        double s = c[i];
+    for (int k = 0; k < NI; ++k)
+        ud[IND[k]] = x[k];
+    for (int d = 0; d < ND; ++d) {
+        double s = cd[d];
         for (int k = 0; k < NI; ++k)
-            s += Cm[i * NI + k] * x[k];
-        ud[i] = s;
+            s += cs->Bm[d * NI + k] * x[k];
+        ud[DEP[d]] = s;
     }
     return 0;
 }

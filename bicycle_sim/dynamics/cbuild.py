@@ -1,0 +1,139 @@
+"""The C side of the generated code: the expression printer and the compiler flags.
+
+Used by :mod:`bicycle_sim.dynamics.codegen`.  The printer imports sympy (only code generation
+needs it); the flags do not.  Both are part of the cache keys (this file is a key source and
+the flags are hashed into the compiled key).
+
+Measured on the project's 2-core machine (x86-64, gcc 12; callgrind instruction counts of one
+whole state derivative, README "Performance"): ``pow()`` calls for the model's small powers
+cost 7 % of a derivative; ``-O3`` unrolls the runtime's fixed-size loops (5 x 5 and 3 x 3
+factorisations, the projection), which ``-O2`` leaves as loops; fused multiply-adds
+(``-march=x86-64-v3 -ffp-contract=fast``) take a third off the generated expressions.
+"""
+
+import functools
+import pathlib
+import platform
+import subprocess
+
+#: Flags of every build.  -ffp-contract=fast lets the compiler fuse a*b + c into one rounding
+#: (ISO C mode, -std=c99, turns it off by default).
+BASE_CFLAGS = ('-O3', '-fPIC', '-shared', '-std=c99', '-fno-math-errno', '-ffp-contract=fast')
+#: x86-64-v3 (AVX2, FMA, BMI1/2, F16C, LZCNT, MOVBE; Intel Haswell and AMD Excavator and
+#: later): used when the CPU has every one of these and the compiler knows the level.
+X86_64_V3 = ('-march=x86-64-v3',)
+_V3_CPU_FLAGS = frozenset({'avx', 'avx2', 'bmi1', 'bmi2', 'f16c', 'fma', 'abm', 'movbe',
+                           'xsave'})
+#: The argument of the generated functions' variants that receives the sines and cosines of
+#: the coordinates (runtime.c computes them once per state).
+TRIG_ARRAY = 'tq'
+#: Its length: a sine and a cosine of each of the eight coordinates.
+TRIG_SIZE = 16
+#: Largest |exponent| the printer writes as products (with sqrt for half-integers).
+MAX_EXPANDED_POWER = 3
+
+
+def cpu_flags(path='/proc/cpuinfo'):
+    """The CPU feature flags of the first processor in ``path`` (empty if unreadable)."""
+    try:
+        text = pathlib.Path(path).read_text(errors='replace')
+    except OSError:
+        return frozenset()
+    for line in text.splitlines():
+        name, _, value = line.partition(':')
+        if name.strip() == 'flags':
+            return frozenset(value.split())
+    return frozenset()
+
+
+@functools.lru_cache(maxsize=None)
+def _accepts(compiler, flags):
+    """Whether ``compiler`` accepts ``flags`` (preprocessing an empty C file)."""
+    try:
+        return subprocess.run([compiler, *flags, '-E', '-x', 'c', '-'], input='',
+                              capture_output=True, text=True, timeout=30).returncode == 0
+    except (OSError, subprocess.SubprocessError):
+        return False
+
+
+def compile_flags(compiler, machine=None, cpu=None):
+    """The flags the library is compiled with: :data:`BASE_CFLAGS`, plus :data:`X86_64_V3`
+    on an x86-64 ``machine`` (default this one) whose ``cpu`` flags (default
+    :func:`cpu_flags`) include all of x86-64-v3 when ``compiler`` accepts it."""
+    machine = platform.machine() if machine is None else machine
+    if compiler is None or machine.lower() not in ('x86_64', 'amd64'):
+        return BASE_CFLAGS
+    cpu = cpu_flags() if cpu is None else cpu
+    if _V3_CPU_FLAGS <= set(cpu) and _accepts(compiler, X86_64_V3):
+        return BASE_CFLAGS + X86_64_V3
+    return BASE_CFLAGS
+
+
+def c_printer(coordinates=()):
+    """A sympy C99 printer that writes x**n for 0 < |n| <= 3, n an integer or half-integer,
+    as products, ``sqrt`` and one division instead of a call of ``pow()`` (about 140
+    instructions each), and sin(q), cos(q) of the symbols ``coordinates[i]`` as the array
+    entries ``tq[2 i]``, ``tq[2 i + 1]`` (hoisted: the runtime computes them once per state);
+    the indices i it wrote are added to its set ``hoisted``."""
+    import sympy as sm
+    from sympy.printing.c import C99CodePrinter
+    from sympy.printing.precedence import PRECEDENCE
+    index = {s: i for i, s in enumerate(coordinates)}
+
+    class ExpressionPrinter(C99CodePrinter):
+        hoisted = set()
+
+        def _print_sin(self, expr):
+            return self._trig(expr, 0) or super()._print_sin(expr)
+
+        def _print_cos(self, expr):
+            return self._trig(expr, 1) or super()._print_cos(expr)
+
+        def _trig(self, expr, offset):
+            i = index.get(expr.args[0])
+            if i is None:
+                return None
+            self.hoisted.add(i)
+            return f'{TRIG_ARRAY}[{2 * i + offset}]'
+
+        def _print_Pow(self, expr):
+            base, exp = expr.as_base_exp()
+            if not (exp.is_Rational and exp.q in (1, 2) and 0 < abs(exp) <= MAX_EXPANDED_POWER
+                    and exp not in (sm.S.One, sm.S.Half, sm.S.NegativeOne)):
+                return super()._print_Pow(expr)
+            factors = [self.parenthesize(base, PRECEDENCE['Mul'])] * int(abs(exp))
+            if exp.q == 2:
+                factors.append(f'sqrt({self._print(base)})')
+            # Parenthesised: the Mul printer puts x**(3/2) of a*x**(-3/2) in a denominator.
+            product = '*'.join(factors)
+            return f'(1.0/({product}))' if exp < 0 else f'({product})'
+    return ExpressionPrinter()
+
+
+def c_functions(func, args, outputs, used, eliminated, cprinter):
+    """C lines of one expression set: ``expr_<func>_t(tq, inputs..., outputs...)`` reads the
+    sines and cosines of the coordinates q[i] from tq[2 i], tq[2 i + 1] (printer permitting;
+    ``EXPR_<FUNC>_TRIG`` is the bit mask of the i it reads), and ``expr_<func>(inputs...,
+    outputs...)`` computes those and calls it.  ``used``: (array, index, symbol) of the inputs
+    read; ``eliminated``: sympy's cse result; ``cprinter``: :func:`c_printer`'s (or any C
+    printer, whose functions then compute their own sines and cosines)."""
+    replacements, reduced = eliminated
+    params = ', '.join([f'const double *{a}' for a in args]
+                       + [f'double *{name}' for name, _ in outputs])
+    hoisted = getattr(cprinter, 'hoisted', set())
+    hoisted.clear()
+    body = [f'    const double {s} = {a}[{i}];' for a, i, s in used]
+    body += [f'    const double {sym} = {cprinter.doprint(e)};' for sym, e in replacements]
+    k = 0
+    for name, group in outputs:
+        body += [f'    {name}[{j}] = {cprinter.doprint(reduced[k + j])};'
+                 for j in range(len(group))]
+        k += len(group)
+    mask = sum(1 << i for i in hoisted)
+    trig = [f'    tq[{2 * i}] = sin(q[{i}]);\n    tq[{2 * i + 1}] = cos(q[{i}]);'
+            for i in sorted(hoisted)]
+    names = ', '.join([*args, *(name for name, _ in outputs)])
+    return [f'#define EXPR_{func.upper()}_TRIG {mask:#x}',
+            f'static void expr_{func}_t(const double *tq, {params})', '{', *body, '}',
+            f'static void expr_{func}({params})', '{', f'    double tq[{TRIG_SIZE}];', *trig,
+            f'    expr_{func}_t(tq, {names});', '}', '']
