@@ -33,6 +33,9 @@ def _true_observation(sim):
 
 @pytest.mark.parametrize('options', [{}, {'rear_wheel_torque': True, 'observation_noise': 0.02,
                                           'observation_delay': 3, 'control_period': 0.02}])
+# The action space is the torques in N m, as the README documents (like Pendulum-v1's): the
+# checker's advice to normalise it to [-1, 1] is expected and is not a failure.
+@pytest.mark.filterwarnings('ignore:.*symmetric and normalized space:UserWarning')
 def test_check_env_passes(options):
     from gymnasium.utils.env_checker import check_env
     env = BicycleBalanceEnv(**options)
