@@ -272,6 +272,8 @@ def test_simulate_output_adaptive_equals_the_fixed_recording(tmp_path, capsys):
     assert 'wrote' in capsys.readouterr().out
     a, f = load_run(adapt), load_run(fixed)
     assert a.complete and np.array_equal(a.time_ns, f.time_ns) and len(a.time) == 201
+    # The run says which integrator made it.
+    assert (a.info['source'], f.info['source']) == ('simulate (adaptive, rtol 1e-12)', 'simulate')
     # The fixed recording is RK4 at 1 ms; the adaptive one at rtol 1e-12 (the CLI default).
     assert _close(a.q, f.q, STATE_TOL) and _close(a.u, f.u, STATE_TOL)
     assert main(['replay', str(adapt)]) == 0

@@ -119,7 +119,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     loop = SimulationLoop(sim, settings, events=events)
     if settings['sensors']:   # the simulated sensors' readings, recorded when due
         SensorOutput(loop, settings, lambda *a: recorder.write(*a))   # (fixed step only)
-    recorder = RunRecorder(output, sim, settings, 'simulate', 0,
+    source = 'simulate' if integrator == 'fixed' else f'simulate (adaptive, rtol {rtol:g})'
+    recorder = RunRecorder(output, sim, settings, source, 0,
                            topics.recorded(settings, headless=True), topics.absolute,
                            flush_every_ns=ns_from_s(FLUSH_PERIOD))
     if integrator == 'adaptive':
