@@ -200,3 +200,22 @@ def test_sensors_need_the_fixed_step_integrator(tmp_path):
         simulate_to_mcap(tmp_path / 'run.mcap', 0.1, {'sensors': True}, progress=False,
                          integrator='adaptive')
     assert not (tmp_path / 'run.mcap').exists()
+
+
+def test_simulate_records_the_sensors_with_sensors_and_needs_output(tmp_path, capsys):
+    from bicycle_sim.cli import main
+    from bicycle_sim.recording import read_mcap
+    path = tmp_path / 'run.mcap'
+    assert main(['simulate', '--quiet', '--duration', '0.5', '--output', str(path),
+                 '--sensors']) == 0
+    topics = read_mcap(path).topics
+    assert topics['/imu'] == 'sensor_msgs/msg/Imu'
+    assert topics['/sensors/joint_states'] == 'sensor_msgs/msg/JointState'
+    assert main(['simulate', '--quiet', '--duration', '0.5', '--output',
+                 str(tmp_path / 'plain.mcap')]) == 0
+    assert '/imu' not in read_mcap(tmp_path / 'plain.mcap').topics
+    capsys.readouterr()
+    assert main(['simulate', '--duration', '0.5', '--sensors']) == 2
+    assert capsys.readouterr().err.strip() == (
+        'bicycle_sim simulate: error: --sensors needs --output (only recorded runs have '
+        'torque commands and sensor topics)')

@@ -229,6 +229,9 @@ def add_parser(subparsers):
     sim.add_argument('--rtol', type=bounded_float(1e-13, 1e-2, ''), default=1e-12,
                      help='with --integrator adaptive: relative tolerance, 1e-13 to 1e-2 '
                      '(1e-12, atol 1e-12: the samples within about 2e-11 of the exact motion)')
+    sim.add_argument('--sensors', action='store_true',
+                     help='with --output: also record the simulated IMU and encoders (imu, '
+                     "sensors/joint_states) with the node's default noise, rates and latency")
     sim.add_argument('--quiet', action='store_true', help='no progress bar')
     sim.set_defaults(func=run)
     return sim
@@ -242,8 +245,9 @@ def run(args):
                          'fixed with --torques (commands are applied at fixed steps)')
     if args.output:
         return _record(args)
-    if args.torques:
-        raise ValueError('--torques needs --output (torques are applied to recorded runs)')
+    if args.torques or args.sensors:
+        raise ValueError(f'--{"torques" if args.torques else "sensors"} needs --output (only '
+                         'recorded runs have torque commands and sensor topics)')
     ic = rc.initial_conditions_to_moore(args.speed, args.roll, args.steer, args.roll_rate,
                                         args.steer_rate, 0.0, 0.0, 0.0)
     summary = simulate_summary(duration=args.duration, dt=args.dt, parameters=args.bicycle,
@@ -266,7 +270,7 @@ def _record(args):
                  'initial_roll_rate': args.roll_rate, 'initial_roll': args.roll,
                  'initial_steer': args.steer, 'initial_steer_rate': args.steer_rate,
                  'fall_angle': args.fall_angle, 'steer_limit': args.steer_limit,
-                 'publish_rate_hz': args.publish_rate}
+                 'publish_rate_hz': args.publish_rate, 'sensors': args.sensors}
     if args.bicycle:
         overrides['bicycle'] = args.bicycle
     # --force: record beside the old file and replace it only when the run is recorded
