@@ -30,6 +30,7 @@ import numpy as np
 HERE = pathlib.Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 
+from bench_core import best_of  # noqa: E402, I100 (found by the path set above)
 import previous_model  # noqa: E402
 
 from bicycle_sim import Simulator  # noqa: E402
@@ -89,15 +90,6 @@ def bench_builds(repeats):
     return min(ours, key=lambda r: r['wall_s']), min(seed, key=lambda r: r['wall_s'])
 
 
-def _best(func, repeats):
-    best = math.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        func()
-        best = min(best, time.perf_counter() - start)
-    return best
-
-
 def bench_derivative(previous, current, y, q5, repeats, n=20000, steps=5000):
     """Per-call costs [us] of both libraries' derivative and RK4 step, alternating."""
     T = np.zeros(3)
@@ -105,8 +97,8 @@ def bench_derivative(previous, current, y, q5, repeats, n=20000, steps=5000):
              for name in ('previous', 'current')}
     for _ in range(repeats):
         for name, lib in (('previous', previous), ('current', current)):
-            d = _best(lambda: lib.repeat(1, y, T, n), 1) / n * 1e6
-            s = _best(lambda: lib.step(y, q5, T, 0.001, steps), 1) / steps * 1e6
+            d = best_of(1, lambda: lib.repeat(1, y, T, n)) / n * 1e6
+            s = best_of(1, lambda: lib.step(y, q5, T, 0.001, steps)) / steps * 1e6
             costs[name]['derivative_us'] = min(costs[name]['derivative_us'], d)
             costs[name]['step_us'] = min(costs[name]['step_us'], s)
     return costs

@@ -132,3 +132,16 @@ def png_path(path):
     if not os.path.isdir(directory):
         raise argparse.ArgumentTypeError(f'directory {directory!r} of {path!r} does not exist')
     return path
+
+
+def report(args, result, module):
+    """Write ``module.plot(result, args.plot)`` if --plot was given, then print the result as
+    JSON (--json) or as ``module.format_text(result)`` (the eig and stability-map verbs)."""
+    if args.plot:
+        module.plot(result, args.plot)
+    if args.json:
+        print(json_text(result, indent=None))
+    else:
+        print(module.format_text(result))
+        if args.plot:
+            print(f'plot written to {args.plot}')

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    json_text, png_path, run_verb)
+                                    png_path, report, run_verb)
 from bicycle_sim.dynamics import stability
 
 #: Most speeds one command evaluates (about 1 ms each).
@@ -62,15 +62,7 @@ def run(args):
     """Handler of the ``eig`` verb (``args`` from :func:`add_parser`); returns 0."""
     if args.plot:   # before any work
         check_output(args.plot, args.force, inputs=(args.bicycle,))
-    result = stability.analyze(args.bicycle, args.speeds)
-    if args.plot:
-        stability.plot(result, args.plot)
-    if args.json:
-        print(json_text(result, indent=None))
-    else:
-        print(stability.format_text(result))
-        if args.plot:
-            print(f'plot written to {args.plot}')
+    report(args, stability.analyze(args.bicycle, args.speeds), stability)
     return 0
 
 

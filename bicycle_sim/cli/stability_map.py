@@ -9,7 +9,7 @@ import argparse
 import sys
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    json_text, png_path, run_verb)
+                                    png_path, report, run_verb)
 from bicycle_sim.dynamics import stability_map
 
 #: The verb (the module's name has an underscore, the verb a hyphen).
@@ -45,15 +45,7 @@ def run(args):
     """Handler of the ``stability-map`` verb (``args`` from :func:`add_parser`); returns 0."""
     if args.plot:   # before any work
         check_output(args.plot, args.force, inputs=(args.bicycle,))
-    result = stability_map.stability_map(args.vary, args.bicycle, args.speeds)
-    if args.plot:
-        stability_map.plot(result, args.plot)
-    if args.json:
-        print(json_text(result, indent=None))
-    else:
-        print(stability_map.format_text(result))
-        if args.plot:
-            print(f'plot written to {args.plot}')
+    report(args, stability_map.stability_map(args.vary, args.bicycle, args.speeds), stability_map)
     return 0
 
 
