@@ -31,14 +31,19 @@ def torques(roll_torque, rear_wheel_torque, steer_torque):
             finite('steer_torque', steer_torque))
 
 
+def integer(name, value, low, high):
+    """Return value as an int; ValueError unless it is an integer in [low, high]."""
+    if value.__class__ is not int and (isinstance(value, bool)
+                                       or not isinstance(value, (int, np.integer))):
+        raise ValueError(f'{name} must be an integer in [{low}, {high}], got {value!r}')
+    if not low <= value <= high:
+        raise ValueError(f'{name} must be an integer in [{low}, {high}], got {value!r}')
+    return int(value)
+
+
 def step_count(n, largest):
     """Return n as an int; ValueError unless it is an integer in [1, largest]."""
-    if n.__class__ is not int and (isinstance(n, bool)
-                                   or not isinstance(n, (int, np.integer))):
-        raise ValueError(f'n must be an integer in [1, {largest}], got {n!r}')
-    if not 1 <= n <= largest:
-        raise ValueError(f'n must be an integer in [1, {largest}], got {n!r}')
-    return int(n)
+    return integer('n', n, 1, largest)
 
 
 def state_pair(q, u, count):

@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from bicycle_sim.dynamics import backend as _backend
+from bicycle_sim.dynamics.arguments import integer
 from bicycle_sim.dynamics.names import (
     COORDINATE_NAMES, INPUT_NAMES, INTEGRATED_INDEX, INTEGRATED_STATE, PITCH, SPEED_NAMES)
 from bicycle_sim.dynamics.simulator import MAX_STEPS, Simulator
@@ -40,13 +41,6 @@ _CHUNK, _CHUNK_STEPS = 20000, 100
 _SCALARS = frozenset((float, int))
 _RESET_ARGUMENTS = ('speed', 'rear_wheel_rate', 'roll', 'steer', 'roll_rate', 'steer_rate',
                     'yaw', 'x', 'y')
-
-
-def _integer(name, value, low, high):
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) \
-            or not low <= value <= high:
-        raise ValueError(f'{name} must be an integer in [{low}, {high}], got {value!r}')
-    return int(value)
 
 
 def _limit(name, value, bounds):
@@ -85,8 +79,8 @@ class BatchSimulator:
 
     def __init__(self, n, parameters=None, dt=0.001, fall_angle=math.pi / 4,
                  steer_limit=1.4, threads=1, backend='auto'):
-        self._n = _integer('n', n, 1, MAX_MEMBERS)
-        self._threads = _integer('threads', threads, 1, MAX_THREADS)
+        self._n = integer('n', n, 1, MAX_MEMBERS)
+        self._threads = integer('threads', threads, 1, MAX_THREADS)
         self._fall_angle = _limit('fall_angle', fall_angle, FALL_ANGLE_RANGE)
         self._steer_limit = _limit('steer_limit', steer_limit, STEER_LIMIT_RANGE)
         # Validation, the initial-state solution and the backend are the Simulator's.
@@ -310,10 +304,7 @@ class BatchSimulator:
         after a KeyboardInterrupt every member is at a whole step, with :attr:`steps` counting
         its steps (members may then differ in steps).
         """
-        if steps.__class__ is not int:
-            steps = _integer('steps', steps, 1, MAX_STEPS)
-        elif not 1 <= steps <= MAX_STEPS:
-            _integer('steps', steps, 1, MAX_STEPS)
+        steps = integer('steps', steps, 1, MAX_STEPS)
         torques = (roll_torque, rear_wheel_torque, steer_torque)
         if _SCALARS.issuperset(map(type, torques)) and math.isfinite(sum(torques)):
             self._T[:] = torques   # the usual case of constant torques, fast

@@ -18,6 +18,8 @@ import math
 
 import numpy as np
 
+from bicycle_sim.dynamics.arguments import finite
+
 __all__ = ['NoiseModel']
 
 
@@ -42,13 +44,7 @@ class NoiseModel:
             raise ValueError(f'{name} rate must be a finite number > 0 Hz, got {rate_hz!r}')
         self.rate_hz = rate_hz
         self.density = _non_negative(f'{name} noise density', density)
-        try:
-            bias = float(bias)
-        except (TypeError, ValueError):
-            raise ValueError(f'{name} bias must be a number, got {bias!r}') from None
-        if not math.isfinite(bias):
-            raise ValueError(f'{name} bias must be finite, got {bias!r}')
-        self.bias = bias
+        self.bias = finite(f'{name} bias', bias)
         self.random_walk = _non_negative(f'{name} bias random walk', random_walk)
         self.resolution = _non_negative(f'{name} resolution', resolution)
         self.axes = int(axes)
