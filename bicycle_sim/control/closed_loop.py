@@ -7,7 +7,17 @@ import numpy as np
 from bicycle_sim.control.law import forward_speed
 from bicycle_sim.dynamics.names import ROLL, ROLL_RATE, STEER, STEER_RATE, X_RATE, Y_RATE, YAW
 
-__all__ = ['simulate_closed_loop']
+__all__ = ['simulate_closed_loop', 'steps_per_period']
+
+
+def steps_per_period(sim, control_period):
+    """The number of ``sim`` steps in ``control_period`` [s]; ValueError unless it is a whole
+    number >= 1 of them."""
+    n = int(round(control_period / sim.dt))
+    if n < 1 or abs(n * sim.dt - control_period) > 1e-9 * control_period:
+        raise ValueError(f'control_period must be a multiple of dt = {sim.dt}, got '
+                         f'{control_period!r}')
+    return n
 
 
 def simulate_closed_loop(sim, controller, duration, control_period=0.01, delay=0,
@@ -25,10 +35,7 @@ def simulate_closed_loop(sim, controller, duration, control_period=0.01, delay=0
     computed, before the delay); and ``fell`` (bool), ``fall_time`` (s or None).
     """
     from bicycle_sim.errors import IntegrationError
-    n = int(round(control_period / sim.dt))
-    if n < 1 or abs(n * sim.dt - control_period) > 1e-9 * control_period:
-        raise ValueError(f'control_period must be a multiple of dt = {sim.dt}, got '
-                         f'{control_period!r}')
+    n = steps_per_period(sim, control_period)
     if isinstance(delay, bool) or int(delay) != delay or delay < 0:
         raise ValueError(f'delay must be an integer number of steps >= 0, got {delay!r}')
     # A command computed at sample k acts from step k n + delay: in period k, steps [0, r)

@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from bicycle_sim.dynamics.names import ROLL, STEER
+from bicycle_sim.dynamics.names import ROLL, STEER, X_RATE, Y_RATE, YAW
 from bicycle_sim.errors import IntegrationError
 
 __all__ = ['SensorEstimator', 'simulate_sensor_loop']
@@ -102,11 +102,9 @@ def simulate_sensor_loop(sim, controller, suite, estimator, duration, control_pe
     [rad] and ``speed`` [m/s], the estimates ``roll_estimate``, ``steer_estimate``,
     ``speed_estimate``, the torques; ``fell`` and ``fall_time`` as simulate_closed_loop's.
     """
+    from bicycle_sim.control.closed_loop import steps_per_period
     from bicycle_sim.control.law import forward_speed
-    n = int(round(control_period / sim.dt))
-    if n < 1 or abs(n * sim.dt - control_period) > 1e-9 * control_period:
-        raise ValueError(f'control_period must be a multiple of dt = {sim.dt}, got '
-                         f'{control_period!r}')
+    n = steps_per_period(sim, control_period)
     total = int(round(duration / sim.dt))
     keys = ('time', 'roll', 'steer', 'speed', 'roll_estimate', 'steer_estimate',
             'speed_estimate', 'steer_torque', 'rear_wheel_torque')
@@ -120,7 +118,7 @@ def simulate_sensor_loop(sim, controller, suite, estimator, duration, control_pe
             t7, t6 = controller.update(roll, steer, roll_rate, steer_rate, speed,
                                        control_period if done else 0.0)
             q, u = sim.q, sim.u
-            true = (q[ROLL], q[STEER], forward_speed(u[0], u[1], q[2]))
+            true = (q[ROLL], q[STEER], forward_speed(u[X_RATE], u[Y_RATE], q[YAW]))
             for key, value in zip(keys, (sim.time, *true, roll, steer, speed, t7, t6)):
                 log[key].append(value)
         m = min(n - done % n, suite.steps_until_event(), total - done)
