@@ -145,3 +145,12 @@ def report(args, result, module):
         print(module.format_text(result))
         if args.plot:
             print(f'plot written to {args.plot}')
+
+
+def verb_main(verb, add_parser, argv=None):
+    """Run one verb as ``bicycle_sim VERB ARGV...`` would, with the parser that ``add_parser``
+    registers (the verb modules' ``main``); return the exit status."""
+    parser = argparse.ArgumentParser(prog='bicycle_sim')
+    add_parser(parser.add_subparsers(dest='command', required=True))
+    args = parser.parse_args([verb] + list(sys.argv[1:] if argv is None else argv))
+    return run_verb(verb, args.func, args)

@@ -11,7 +11,7 @@ import sys
 import numpy as np
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    png_path, report, run_verb)
+                                    png_path, report, verb_main)
 from bicycle_sim.dynamics import stability
 
 #: Most speeds one command evaluates (about 1 ms each).
@@ -88,10 +88,7 @@ def add_parser(subparsers):
 
 def main(argv=None):
     """Run ``bicycle_sim eig`` with the arguments ``argv`` (after ``eig``); return the status."""
-    parser = argparse.ArgumentParser(prog='bicycle_sim')
-    add_parser(parser.add_subparsers(dest='command', required=True))
-    args = parser.parse_args(['eig'] + list(sys.argv[1:] if argv is None else argv))
-    return run_verb('eig', args.func, args)
+    return verb_main('eig', add_parser, argv)
 
 
 if __name__ == '__main__':

@@ -9,7 +9,7 @@ import argparse
 import sys
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    png_path, report, run_verb)
+                                    png_path, report, verb_main)
 from bicycle_sim.dynamics import stability_map
 
 #: The verb (the module's name has an underscore, the verb a hyphen).
@@ -76,10 +76,7 @@ def add_parser(subparsers):
 
 def main(argv=None):
     """Run ``bicycle_sim stability-map`` with ``argv`` (after the verb); return the status."""
-    parser = argparse.ArgumentParser(prog='bicycle_sim')
-    add_parser(parser.add_subparsers(dest='command', required=True))
-    args = parser.parse_args([VERB] + list(sys.argv[1:] if argv is None else argv))
-    return run_verb(VERB, args.func, args)
+    return verb_main(VERB, add_parser, argv)
 
 
 if __name__ == '__main__':

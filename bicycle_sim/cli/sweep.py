@@ -8,7 +8,7 @@ import argparse
 from pathlib import Path
 import sys
 
-from bicycle_sim.cli.common import add_force_argument, run_verb
+from bicycle_sim.cli.common import add_force_argument, verb_main
 
 
 def _workers(text):
@@ -75,10 +75,7 @@ def add_parser(subparsers):
 def main(argv=None):
     """Run ``bicycle_sim sweep`` with the arguments ``argv`` (after ``sweep``); return the
     status."""
-    parser = argparse.ArgumentParser(prog='bicycle_sim')
-    add_parser(parser.add_subparsers(dest='command', required=True))
-    args = parser.parse_args(['sweep'] + list(sys.argv[1:] if argv is None else argv))
-    return run_verb('sweep', args.func, args)
+    return verb_main('sweep', add_parser, argv)
 
 
 if __name__ == '__main__':
