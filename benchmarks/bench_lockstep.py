@@ -7,11 +7,11 @@ run is ready, timed from the resume to the node's exit (wall clock):
 1. baseline: the node alone (at 4.6 m/s, self-stable), as fast as possible (nothing to wait
    for);
 2. lockstep: ``lockstep: true`` with ``balance_controller`` at 3 m/s in its own process; each
-   100 Hz publication waits for the controller's two torque answers over DDS.
+   100 Hz publication waits for the controller's stamped answer (joint_command) over DDS.
 
 Prints simulated seconds per wall second of each, and their ratio (the price of the DDS round
 trip per control period); and, as the bound of any lockstep with this controller, the round
-trip of a state message from a probe to the controller alone and back (its steer torque):
+trip of a state message from a probe to the controller alone and back (its joint_command):
 at most 10 ms / that round trip times real time.
 
 Usage: ``python benchmarks/bench_lockstep.py [--duration 20] [--json out]``.
@@ -31,7 +31,7 @@ import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
-from std_msgs.msg import Float64
+from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
 
 DOMAIN_ID = 1 + (os.getpid() + 91) % 200
@@ -79,7 +79,7 @@ def run(duration, lockstep, directory, env):
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(probe)
         answers = []
-        probe.create_subscription(Float64, f'{ns}/steer_torque', answers.append, 10)
+        probe.create_subscription(JointState, f'{ns}/joint_command', answers.append, 10)
         pause = probe.create_client(SetBool, f'{ns}/pause')
         _spin_until(executor, lambda: pause.service_is_ready()
                     and (len(answers) > 5 or not lockstep), 120.0)
@@ -100,9 +100,8 @@ def run(duration, lockstep, directory, env):
 
 
 def round_trip(env, samples=300):
-    """Median and 90th percentile [s] of state -> steer_torque through the controller alone."""
+    """Median and 90th percentile [s] of state -> joint_command through the controller alone."""
     import threading
-    from sensor_msgs.msg import JointState
     from bicycle_sim.interface import conventions as rc
     ns = '/bench_round_trip'
     controller = subprocess.Popen(
@@ -115,7 +114,8 @@ def round_trip(env, samples=300):
     try:
         probe = rclpy.create_node('bench_round_trip_probe', context=context)
         answered = threading.Event()
-        probe.create_subscription(Float64, f'{ns}/steer_torque', lambda m: answered.set(), 10)
+        probe.create_subscription(JointState, f'{ns}/joint_command', lambda m: answered.set(),
+                                  10)
         publisher = probe.create_publisher(JointState, f'{ns}/state', 10)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(probe)
@@ -123,7 +123,7 @@ def round_trip(env, samples=300):
         thread.start()
         deadline = time.monotonic() + 120.0
         while publisher.get_subscription_count() == 0 or not probe.count_publishers(
-                f'{ns}/steer_torque'):
+                f'{ns}/joint_command'):
             if time.monotonic() > deadline:
                 raise SystemExit('the controller did not come up')
             time.sleep(0.05)
@@ -164,7 +164,7 @@ def main(argv=None):
           '(baseline)')
     print(f'node + balance_controller in lockstep:              {lockstep:6.1f} x real time '
           f'({lockstep / alone:.2f} of the baseline)')
-    print(f'round trip state -> balance_controller -> steer_torque: median {median * 1e3:.2f} '
+    print(f'round trip state -> balance_controller -> joint_command: median {median * 1e3:.2f} '
           f'ms, p90 {p90 * 1e3:.2f} ms: lockstep at 100 Hz is bound to '
           f'{0.01 / median:.1f} x real time')
     if args.json:

@@ -172,22 +172,26 @@ class RosContext:
                                       context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self._stop = threading.Event()
         self.thread = threading.Thread(target=self._spin, daemon=True)
         self.thread.start()
 
     def _spin(self):
         from rclpy.executors import ExternalShutdownException
         try:
-            self.executor.spin()
+            while not self._stop.is_set():
+                self.executor.spin_once(timeout_sec=0.05)
         except (ExternalShutdownException, KeyboardInterrupt):
             pass
 
     def close(self):
         import rclpy
-        # The spinning thread must have left the executor before the node's handles go (else
-        # it can wake on a destroyed guard condition: rclpy's InvalidHandle in that thread).
-        self.executor.shutdown(timeout_sec=5.0)
+        # The spinning thread leaves the executor on its own before anything is destroyed
+        # (shutting the executor down under a waiting thread destroys the guard condition it
+        # wakes on: rclpy raises InvalidHandle in that thread).
+        self._stop.set()
         self.thread.join(timeout=5.0)
+        self.executor.shutdown(timeout_sec=5.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
 

@@ -27,7 +27,7 @@ rclpy = pytest.importorskip('rclpy')
 
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy  # noqa: E402
 from sensor_msgs.msg import JointState  # noqa: E402
-from std_msgs.msg import Bool, Float64  # noqa: E402
+from std_msgs.msg import Bool  # noqa: E402
 from std_srvs.srv import SetBool, Trigger  # noqa: E402
 
 pytestmark = pytest.mark.slow
@@ -49,13 +49,15 @@ class Recorder:
         #                           steer [rad])
         self.fallen = None
         self.steer_commands = []
+        self.rear_commands = []
+        self.command_stamps = []   # [ns], of the state each joint_command answers
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.subscriptions = [
             node.create_subscription(JointState, f'{namespace}/state', self._on_state, 100),
             node.create_subscription(Bool, f'{namespace}/fallen', self._on_fallen, latched),
-            node.create_subscription(Float64, f'{namespace}/steer_torque',
-                                     self._on_steer, 100),
+            node.create_subscription(JointState, f'{namespace}/joint_command',
+                                     self._on_command, 100),
         ]
         self.pause = node.create_client(SetBool, f'{namespace}/pause')
         self.reset = node.create_client(Trigger, f'{namespace}/reset')
@@ -73,9 +75,13 @@ class Recorder:
         with self.lock:
             self.fallen = msg.data
 
-    def _on_steer(self, msg):
+    def _on_command(self, msg):
+        effort = dict(zip(msg.name, msg.effort))
         with self.lock:
-            self.steer_commands.append(msg.data)
+            self.steer_commands.append(effort['steer_joint'])
+            self.rear_commands.append(effort['rear_wheel_joint'])
+            self.command_stamps.append(msg.header.stamp.sec * 1_000_000_000
+                                       + msg.header.stamp.nanosec)
 
     def call(self, client, request, timeout=10.0):
         if not client.wait_for_service(timeout_sec=STARTUP_TIMEOUT):
@@ -168,7 +174,7 @@ def test_controller_keeps_the_bicycle_upright_over_dds(ros_node, tmp_path, speed
         assert recorder.call(recorder.pause, SetBool.Request(data=True)).success
         # The controller answers the (frozen) state messages.
         recorder.wait_for(lambda: len(recorder.steer_commands) >= 10, STARTUP_TIMEOUT,
-                          'steer_torque commands from the controller')
+                          'joint_command answers from the controller')
         with recorder.lock:
             start = len(recorder.samples)
         assert recorder.call(recorder.reset, Trigger.Request()).success
@@ -214,10 +220,10 @@ def test_without_the_controller_the_bicycle_falls(ros_node, tmp_path, speed):
         processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
                         initial_roll_rate=0.5, real_time_factor=0.0)
         recorder.wait_for(lambda: recorder.fallen, STARTUP_TIMEOUT + RUN, 'fallen = true')
-        # After the fall the simulator stops and keeps publishing the frozen state.
-        with recorder.lock:
-            start = len(recorder.samples)
-        recorder.wait_for(lambda: len(recorder.samples) > start + 2, 5.0, 'frozen state')
+        # After the fall the simulator stops and keeps publishing the frozen state (messages
+        # from before the fall may still be queued here: wait for three with one stamp).
+        recorder.wait_for(lambda: len({s[0] for s in recorder.samples[-3:]}) == 1
+                          and len(recorder.samples) >= 3, 5.0, 'frozen state')
         with recorder.lock:
             stamp, roll, _, _, steer = recorder.samples[-1]
     finally:
@@ -240,9 +246,7 @@ def _state_message(names_values):
 def test_controller_publishes_zero_torques_when_the_state_stops(ros_node, tmp_path):
     namespace = _namespace('timeout', 0.0)
     recorder = Recorder(ros_node, namespace)
-    rear = []
-    rear_sub = ros_node.create_subscription(Float64, f'{namespace}/rear_wheel_torque',
-                                            lambda msg: rear.append(msg.data), 100)
+    rear = recorder.rear_commands
     publisher = ros_node.create_publisher(JointState, f'{namespace}/state', 10)
     processes = Processes(tmp_path)
     try:
@@ -261,7 +265,7 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros_node, tmp_pa
         with recorder.lock:
             before = len(recorder.steer_commands)
         for k in range(30):
-            msg.header.stamp.nanosec = 10_000_000 * k
+            msg.header.stamp.sec, msg.header.stamp.nanosec = 7, 10_000_000 * k
             publisher.publish(msg)
             time.sleep(0.01)
         # The answers to the last messages may still be on their way (fail-safe deadline).
@@ -272,6 +276,12 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros_node, tmp_pa
         assert answers, processes.logs()
         # Steer into the lean: right, which is negative in ROS (positive steers left).
         assert all(v < 0.0 for v in answers)
+        # Each answer is stamped with the state it answers.
+        with recorder.lock:
+            stamps = [t for t, v in zip(recorder.command_stamps[before:],
+                                        recorder.steer_commands[before:]) if v != 0.0]
+        assert set(stamps) <= {7_000_000_000 + 10_000_000 * k for k in range(30)}
+        assert stamps == sorted(stamps)
         # The states stopped: after state_timeout, zero torques (fail-safe deadline).
         poll(lambda: recorder.steer_commands[-3:] == [0.0, 0.0, 0.0]
              and rear[-3:] == [0.0, 0.0, 0.0], 5.0, recorder.lock)
@@ -279,9 +289,10 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros_node, tmp_pa
             tail = recorder.steer_commands[-3:]
         assert tail == [0.0, 0.0, 0.0]
         assert rear[-3:] == [0.0, 0.0, 0.0]
+        # ... stamped with the last state answered (a simulator in lockstep drops them).
+        assert recorder.command_stamps[-1] == 7_000_000_000 + 10_000_000 * 29
     finally:
         processes.stop()
-        ros_node.destroy_subscription(rear_sub)
         ros_node.destroy_publisher(publisher)
         recorder.close()
     logs = processes.logs()

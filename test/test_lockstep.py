@@ -28,7 +28,7 @@ _runs = iter(range(1000))
 
 def _lockstep_run(directory):
     """One recorded lockstep run of node + controller; returns the recording's path."""
-    from std_msgs.msg import Float64
+    from sensor_msgs.msg import JointState
     from std_srvs.srv import SetBool
     ns = f'/lockstep_{next(_runs)}'
     path = directory / f'{ns[1:]}.mcap'
@@ -44,8 +44,9 @@ def _lockstep_run(directory):
     probe = RosContext('lockstep_probe')
     try:
         answers = []
-        probe.node.create_subscription(Float64, f'{ns}/steer_torque',
-                                       lambda m: m.data != 0.0 and answers.append(m.data), 10)
+        probe.node.create_subscription(
+            JointState, f'{ns}/joint_command',
+            lambda m: any(m.effort) and answers.append(tuple(m.effort)), 10)
         pause = probe.node.create_client(SetBool, f'{ns}/pause')
         wait_until(lambda: len(answers) > 5 and pause.service_is_ready(), 60.0,
                    'the controller answering the paused simulator')

@@ -154,3 +154,79 @@ def test_the_driver_steps_a_grant_while_paused_and_stops_at_the_end(loop):
     published = _drive(loop, 0.0, 20_000_000)
     assert loop.done == [(20, False)] and loop.clock_ns == 20_000_000
     assert published[:2] == [10_000_000, 20_000_000]
+
+
+def _lockstep_run(delays, stale):
+    """A Driver in lockstep with a controller thread that answers each publication on
+    joint_command after ``delays`` [s] (cycled); when ``stale`` it first sends an answer to
+    the previous state with a wrong torque; returns (q at each publication, the gate)."""
+    import itertools
+    import queue
+    import threading
+    import time
+    from bicycle_sim.loop.driver import Driver, Lockstep
+    from bicycle_sim.loop.realtime import FixedRateScheduler
+    loop = SimulationLoop(Simulator(), st.defaults())
+    gate = Lockstep(5.0, lambda: {'joint_command': 1})
+    states, requests = [], queue.Queue()
+
+    def publish():
+        gate.expect(loop.clock_ns)
+        states.append(loop.sim.q.copy())
+        requests.put((loop.clock_ns, loop.sim.q[3], loop.sim.u[3]))
+
+    def answer(stamp_ns, value):
+        if gate.accepts(stamp_ns):
+            loop.receive('steer_torque', value)
+            gate.received('joint_command')
+
+    def controller():
+        previous, wait = None, itertools.cycle(delays)
+        while (request := requests.get()) is not None:
+            stamp_ns, roll, roll_rate = request
+            if stale and previous is not None:
+                answer(previous, 9.0)
+            time.sleep(next(wait))
+            answer(stamp_ns, 20.0 * roll + 4.0 * roll_rate)
+            previous = stamp_ns
+
+    loop.on_publish = publish
+    driver = Driver(loop, FixedRateScheduler(0.001, 0.0), lockstep=gate, end_ns=300_000_000)
+    driver.on_end = driver.stop.set
+    threads = [threading.Thread(target=controller), threading.Thread(target=driver.run)]
+    for thread in threads:
+        thread.start()
+    threads[1].join(60.0)
+    requests.put(None)
+    threads[0].join(10.0)
+    assert not any(thread.is_alive() for thread in threads)
+    return np.array(states), gate
+
+
+def test_lockstep_pairs_stamped_answers_with_their_state_whatever_the_timing():
+    reference, gate = _lockstep_run([0.0], stale=False)
+    assert len(reference) == 30 and gate.timeouts == gate.stale == 0
+    slow, gate = _lockstep_run([0.004, 0.0, 0.0015], stale=True)
+    assert np.array_equal(slow, reference)   # the stale answers (9 N m) were all dropped
+    assert gate.timeouts == 0 and gate.stale == 29 and gate.answered == 30
+    assert np.max(np.abs(reference[:, 3])) > 1e-3
+
+
+def test_lockstep_takes_an_answer_to_a_reading_of_the_period_even_before_the_state():
+    import threading
+    from bicycle_sim.loop.driver import Lockstep
+    gate, stop = Lockstep(5.0, lambda: {'joint_command': 1, 'roll_torque': 0}), threading.Event()
+    gate.sent(9_000_000)                      # a sensor reading goes out mid-period ...
+    assert gate.accepts(9_000_000)            # ... and is answered before the state
+    gate.received('joint_command')
+    gate.expect(10_000_000)
+    assert gate.wait(stop) and gate.answered == 1     # at once: the period is answered
+    # The next period: the answers to the last one are stale, its own state's is not.
+    assert not gate.accepts(9_000_000) and not gate.accepts(10_000_000) and gate.stale == 2
+    gate.expect(20_000_000)
+    assert gate.accepts(20_000_000)
+    gate.received('joint_command')
+    assert gate.wait(stop) and gate.answered == 2 and gate.timeouts == 0
+    gate.timeout = 0.01
+    gate.expect(30_000_000)
+    assert not gate.wait(stop) and gate.timeouts == 1 and gate.missing == ('joint_command',)

@@ -21,7 +21,7 @@ import signal
 import subprocess
 import time
 
-from conftest import node_executable, NodeProcess, Probe, ros_environment, stamp
+from conftest import node_executable, NodeProcess, Probe, ros_environment, stamp, wait_until
 import numpy as np
 import pytest
 import yaml
@@ -359,6 +359,35 @@ def test_torque_commands_are_clamped(bike, restore):
     assert re.search(r'steer_torque command -?\d+ N m clamped to \+/- 2 N m',
                      bike.process.log())
     bike.publish('steer_torque', 0.0)
+
+
+def test_joint_command_sets_the_torques_and_bad_ones_are_refused(bike, restore):
+    from sensor_msgs.msg import JointState
+    bike.set_ok(command_timeout=0.0)
+    publisher = bike.node.create_publisher(JointState, bike._name('joint_command'), 10)
+    try:
+        wait_until(lambda: publisher.get_subscription_count() > 0, 10.0, 'the subscription')
+        publisher.publish(JointState(name=['steer_joint', 'rear_wheel_joint'],
+                                     effort=[0.0625, 0.75]))
+        bike.wait_for(lambda: tuple(bike.latest('joint_states').effort[:2]) == (0.75, 0.0625),
+                      5.0, 'the efforts of the joint command')
+        for names, efforts, text in (
+                (['front_wheel_joint'], [3.0], "no actuated joint 'front_wheel_joint'; the "
+                 'joints are rear_wheel_joint, steer_joint'),
+                (['steer_joint'], [3.0, 1.0], '1 joint names and 2 efforts'),
+                (['steer_joint', 'steer_joint'], [3.0, 1.0], 'a joint is named twice')):
+            publisher.publish(JointState(name=names, effort=efforts))
+            bike.wait_for(lambda: f'joint_command ignored: {text}' in bike.process.log(), 5.0,
+                          f'the refusal: {text}')
+            time.sleep(1.1)   # the warning is throttled to one a second
+        samples = bike.wait_for_messages('joint_states', 10)
+        assert all(tuple(m.effort[:2]) == (0.75, 0.0625) for _, m in samples)
+        publisher.publish(JointState(name=['steer_joint', 'rear_wheel_joint'],
+                                     effort=[0.0, 0.0]))
+        bike.wait_for(lambda: tuple(bike.latest('joint_states').effort[:2]) == (0.0, 0.0),
+                      5.0, 'zero efforts')
+    finally:
+        bike.node.destroy_publisher(publisher)
 
 
 def test_reset_and_pause_services(bike, restore):

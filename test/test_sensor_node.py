@@ -161,20 +161,24 @@ def test_the_controller_node_rides_on_the_sensors_alone(tmp_path, probe):
     import sys
 
     from conftest import ros_environment
+    ns = '/sensor_rides'   # not the module's node's namespace: its sensors would mix in
     node = NodeProcess(tmp_path / 'node.log', ('sensors', True), ('initial_speed', 3.0),
-                       ('start_paused', True), ('real_time_factor', 2.0))
+                       ('start_paused', True), ('real_time_factor', 2.0),
+                       ros_args=('-r', f'__ns:={ns}'))
     controller_path = shutil.which('balance_controller', path=str(Path(sys.prefix) / 'bin'))
     log = open(tmp_path / 'controller.log', 'wb')
     controller = subprocess.Popen(
-        [controller_path, '--ros-args', '-p', 'input:=sensors', '-p', 'target_speed:=3.0'],
+        [controller_path, '--ros-args', '-r', f'__ns:={ns}', '-p', 'input:=sensors', '-p',
+         'target_speed:=3.0'],
         stdout=log, stderr=subprocess.STDOUT, env=ros_environment())
-    p = probe()
+    p = probe(ns)
     try:
         p.wait_ready()
         graph = p.node
-        wait_until(lambda: graph.count_subscribers('/sensors/joint_states') > 0
-                   and graph.count_subscribers('/imu') > 0
-                   and graph.count_publishers('/steer_torque') > 0, 60.0, 'the controller')
+        wait_until(lambda: graph.count_subscribers(f'{ns}/sensors/joint_states') > 0
+                   and graph.count_subscribers(f'{ns}/imu') > 0
+                   and graph.count_publishers(f'{ns}/joint_command') > 0, 60.0,
+                   'the controller')
         start = p.pause(False)
         p.wait_for(lambda: (lambda m: m is not None and stamp(m) >= start + 12.0)(
             p.latest('state')), 60.0, '12 s of riding')

@@ -47,7 +47,7 @@ def _start_when_controlled(node_process):
     import rclpy
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
-    from std_msgs.msg import Float64
+    from sensor_msgs.msg import JointState
     from std_srvs.srv import SetBool
 
     context = rclpy.Context()
@@ -57,8 +57,8 @@ def _start_when_controlled(node_process):
         answers = []
         # Non-zero: the law's answer to the frozen state (roll rate 0.5 rad/s), not the zero
         # torques the controller publishes while it waits for states.
-        node.create_subscription(Float64, 'steer_torque',
-                                 lambda msg: msg.data != 0.0 and answers.append(msg.data), 10)
+        node.create_subscription(JointState, 'joint_command',
+                                 lambda msg: any(msg.effort) and answers.append(msg), 10)
         pause = node.create_client(SetBool, 'pause')
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(node)

@@ -57,10 +57,11 @@ import numpy as np
 from bicycle_sim.dynamics import names
 
 __all__ = [
-    'JOINT_NAMES', 'S', 'STATE_NAMES', 'STATE_SIGNS',
+    'JOINT_COMMANDS', 'JOINT_NAMES', 'S', 'STATE_NAMES', 'STATE_SIGNS',
     'base_rotation', 'base_twist', 'commands_from_torques', 'cylinder_between',
-    'initial_conditions_to_moore', 'joint_efforts', 'joint_positions', 'joint_velocities',
-    'position_to_ros', 'quaternion_from_rotation', 'rear_frame_angular_velocity',
+    'initial_conditions_to_moore', 'joint_command_values', 'joint_efforts', 'joint_positions',
+    'joint_velocities', 'position_to_ros', 'quaternion_from_rotation',
+    'rear_frame_angular_velocity',
     'rot_x', 'rot_y', 'rot_z', 'rotation_from_quaternion', 'rotation_to_ros',
     'state_efforts', 'state_to_ros', 'torques_from_commands', 'wheel_marker_rotation',
     'yaw_roll_pitch',
@@ -72,6 +73,9 @@ _SV = np.array([1.0, -1.0, -1.0])
 
 #: Joints of ``joint_states``, in order.
 JOINT_NAMES = ('rear_wheel_joint', 'steer_joint', 'front_wheel_joint')
+#: The joints a stamped joint command (``joint_command``) drives, and the command topic whose
+#: value its effort is (the effort signs of ``joint_states`` are those of the commands).
+JOINT_COMMANDS = {'rear_wheel_joint': 'rear_wheel_torque', 'steer_joint': 'steer_torque'}
 # Moore index (0-based into q, u) of each joint and its ROS sign.
 _JOINT_INDEX = (names.REAR_WHEEL, names.STEER, names.FRONT_WHEEL)
 _JOINT_SIGN = (-1.0, -1.0, -1.0)
@@ -227,6 +231,25 @@ def joint_efforts(rear_wheel_torque, steer_torque):
     The front wheel has no actuator, so its effort is 0.
     """
     return np.array([-float(rear_wheel_torque), -float(steer_torque), 0.0])
+
+
+def joint_command_values(names, efforts):
+    """{command topic: value} of a joint command's joint names and efforts [N m].
+
+    ValueError (one line) when the names and efforts do not pair up, or a name is not one of
+    :data:`JOINT_COMMANDS` or comes twice.  Values are checked where they are applied.
+    """
+    names, efforts = list(names), list(efforts)
+    allowed = ', '.join(JOINT_COMMANDS)
+    if not names or len(efforts) != len(names):
+        raise ValueError(f'{len(names)} joint names and {len(efforts)} efforts: a joint '
+                         f'command gives one effort for each of some of {allowed}')
+    for name in names:
+        if name not in JOINT_COMMANDS:
+            raise ValueError(f'no actuated joint {name!r}; the joints are {allowed}')
+    if len(set(names)) < len(names):
+        raise ValueError(f'a joint is named twice in {names}')
+    return {JOINT_COMMANDS[name]: float(value) for name, value in zip(names, efforts)}
 
 
 def torques_from_commands(roll_torque, rear_wheel_torque, steer_torque):

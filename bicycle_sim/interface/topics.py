@@ -51,6 +51,10 @@ STATIC_TOPICS = ('robot_description', '/tf_static')
 #: :data:`bicycle_sim.loop.commands.NAMES`.
 COMMAND_TOPICS = ('roll_torque', 'rear_wheel_torque', 'steer_torque')
 COMMAND_TYPE = 'std_msgs/msg/Float64'
+#: Stamped torque commands (sensor_msgs/msg/JointState: the efforts of rear_wheel_joint and/or
+#: steer_joint, header.stamp = the stamp of the state they answer): lockstep matches them to
+#: the state by that stamp.  Recorded as the command topics' values they set.
+JOINT_COMMAND_TOPIC = 'joint_command'
 #: The run's events (std_msgs/msg/String, one JSON object each): recorded, so that analysis and
 #: replay know where the run was reset, paused or reconfigured.
 EVENTS_TOPIC = 'events'
@@ -94,7 +98,12 @@ TOPICS = (
               'front_wheel_joint positions (counts) and estimated velocities', when='sensors'),
 ) + tuple(
     TopicSpec(name, COMMAND_TYPE, 'subscribed', f'{name} command [N m], REP-103 signs')
-    for name in COMMAND_TOPICS)
+    for name in COMMAND_TOPICS) + (
+    TopicSpec(JOINT_COMMAND_TOPIC, 'sensor_msgs/msg/JointState', 'subscribed',
+              'stamped torques: effort [N m] of rear_wheel_joint and/or steer_joint (the '
+              'signs of joint_states), header.stamp the stamp of the state they answer',
+              recorded=False),
+)
 
 BY_NAME = {spec.name: spec for spec in TOPICS}
 

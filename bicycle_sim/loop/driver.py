@@ -6,8 +6,9 @@
   :class:`~bicycle_sim.loop.realtime.FixedRateScheduler` (late ticks caught up, counted);
 * as fast as possible (``real_time_factor == 0``), a publication period per tick call, and in
   **lockstep** (:class:`Lockstep`): after each publication it waits until every torque topic
-  that has a publisher has answered (or a timeout of wall time, counted), so a controller and
-  the simulator run as one deterministic program;
+  that has a publisher has answered (``joint_command``: stamped with a message of the period),
+  or a timeout of wall time (counted), so a controller and the simulator run as one
+  deterministic program;
 * through a grant of steps while paused (``SimulationLoop.grant``: StepSimulation), as fast as
   possible at any real-time factor;
 * until the clock reaches ``end_ns`` (the node's ``duration``, simulated time), exactly.
@@ -19,24 +20,38 @@ publication rate of the wall clock, so subscribers still see the frozen state.
 import threading
 import time
 
+from bicycle_sim.interface.topics import JOINT_COMMAND_TOPIC
 from bicycle_sim.loop.clock import s_from_ns
 from bicycle_sim.loop.realtime import reduce_timer_slack, sleep_until
 
 
 class Lockstep:
-    """After each publication, wait for one command on every torque topic with a publisher.
+    """After each publication, wait for the answers of every command topic with a publisher.
 
-    ``sources()`` names the command topics that have a publisher now (the node asks its ROS
-    graph; cached by the caller).  :meth:`expect` is called at a publication before it is sent,
-    :meth:`received` for each command, :meth:`wait` by the stepping thread before it steps on.
+    ``sources()`` maps the command topics that have a publisher now to their number of
+    publishers (the node asks its ROS graph; cached by the caller).  The stepping thread calls
+    :meth:`sent` for each stamped message a controller may answer (a sensor reading) as it
+    goes out, :meth:`expect` at a publication before the state goes out, and :meth:`wait`
+    before it steps on; the node calls :meth:`received` for each command it took.
 
-    Commands carry no stamp, so an answer is matched to a state by order: the first command
-    on each topic after a publication answers it.  That holds once no answer to an earlier
-    publication is in flight: :meth:`drain` (at every resume, when the frozen state has been
-    published at the wall rate and answered many times) waits until the commands stop
-    coming.  A timeout breaks the order until the next drain (it is counted and reported).
+    On :data:`STAMPED` (``joint_command``) an answer carries the stamp of the message it
+    answers.  One period runs from the end of one wait to the end of the next; the node waits
+    for one answer from each publisher stamped with a message of this period (the state, or a
+    sensor reading sent in it, whose answer may come before the state is published), and
+    :meth:`accepts` tells it to drop the others (stale: answers to earlier periods, counted).
+    So no timing of the processes can pair a command with the wrong state, as long as a
+    controller answers one message per period (the balance controller answers every state, or
+    with its sensors every encoder reading: by default at the publication rate).
+
+    The Float64 topics carry no stamp: the first command on each after a publication answers
+    it.  That holds once no answer to an earlier publication is in flight: :meth:`drain` (at
+    every resume, when the frozen state has been published at the wall rate and answered many
+    times) waits until the commands stop coming.  A timeout breaks that order until the next
+    drain (it is counted and reported).
     """
 
+    #: The command topic whose answers are matched by their stamp.
+    STAMPED = JOINT_COMMAND_TOPIC
     #: A resume waits until no command has come for this long [s] of wall time (at most
     #: DRAIN_LIMIT): the answers to the frozen states published while paused are all in.
     DRAIN_QUIET = 0.1
@@ -49,28 +64,62 @@ class Lockstep:
         self._sources = sources
         self._on_timeout = on_timeout or (lambda missing: None)
         self._cond = threading.Condition()
-        self._waiting = set()
+        self._waiting = {}          # topic -> answers still to come after the publication
+        self._stamps = set()        # of the messages sent in this period [ns]
+        self._taken = 0             # stamped answers of this period taken before it
         self._last_received = 0.0
         #: Publications answered in time, and those whose wait ran into the timeout.
         self.answered = 0
         self.timeouts = 0
+        #: Stamped commands dropped because they answered no message of their period.
+        self.stale = 0
         #: The topics that did not answer at the last timeout.
         self.missing = ()
 
-    def expect(self):
-        """A state is about to be published: wait for an answer on each source."""
-        names = set(self._sources())
+    def sent(self, stamp_ns):
+        """A message stamped ``stamp_ns`` that a controller may answer is about to go out."""
         with self._cond:
-            self._waiting = names
+            self._stamps.add(int(stamp_ns))
+
+    def expect(self, stamp_ns):
+        """The state stamped ``stamp_ns`` is about to be published: wait for its answers."""
+        sources = self._sources()
+        with self._cond:
+            self._stamps.add(int(stamp_ns))
+            waiting = {}
+            for name, count in sources.items():
+                left = count - self._taken if name == self.STAMPED else min(count, 1)
+                if left > 0:
+                    waiting[name] = left
+            self._waiting = waiting
+
+    def accepts(self, stamp_ns):
+        """Whether a stamped command stamped ``stamp_ns`` answers a message of this period
+        (then the caller applies it and calls :meth:`received`); if not it is stale
+        (counted)."""
+        with self._cond:
+            if stamp_ns in self._stamps:
+                return True
+            self._last_received = time.monotonic()
+            self.stale += 1
+            return False
 
     def received(self, name):
-        """A command arrived on ``name``."""
+        """A command on ``name`` was taken."""
         with self._cond:
             self._last_received = time.monotonic()
-            if name in self._waiting:
-                self._waiting.discard(name)
+            left = self._waiting.get(name, 0)
+            if left > 1:
+                self._waiting[name] = left - 1
+            elif left == 1:
+                del self._waiting[name]
                 if not self._waiting:
                     self._cond.notify_all()
+            elif name == self.STAMPED:
+                self._taken += 1
+
+    def _next_period(self):
+        self._waiting, self._stamps, self._taken = {}, set(), 0
 
     def drain(self, stop):
         """Wait until no command has arrived for :data:`DRAIN_QUIET` s (or ``stop``)."""
@@ -83,23 +132,26 @@ class Lockstep:
                 break
             stop.wait(self.DRAIN_QUIET - quiet)
         with self._cond:
-            self._waiting = set()
+            self._next_period()
 
     def wait(self, stop):
-        """Wait for the answers (True), the timeout (False, counted) or ``stop`` (an Event)."""
+        """Wait for the answers (True), the timeout (False, counted) or ``stop`` (an Event);
+        then the next period begins."""
         deadline = time.monotonic() + self.timeout
         with self._cond:
-            while self._waiting and not stop.is_set():
-                remaining = deadline - time.monotonic()
-                if remaining <= 0.0:
-                    self.timeouts += 1
-                    self.missing = tuple(sorted(self._waiting))
-                    self._waiting = set()
-                    self._on_timeout(self.missing)
-                    return False
-                self._cond.wait(min(remaining, 0.05))
-            self.answered += 1
-            return True
+            try:
+                while self._waiting and not stop.is_set():
+                    remaining = deadline - time.monotonic()
+                    if remaining <= 0.0:
+                        self.timeouts += 1
+                        self.missing = tuple(sorted(self._waiting))
+                        self._on_timeout(self.missing)
+                        return False
+                    self._cond.wait(min(remaining, 0.05))
+                self.answered += 1
+                return True
+            finally:
+                self._next_period()
 
 
 class Driver:
@@ -144,6 +196,7 @@ class Driver:
         if self.lockstep is not None:
             values['lockstep_answered'] = self.lockstep.answered
             values['lockstep_timeouts'] = self.lockstep.timeouts
+            values['lockstep_stale'] = self.lockstep.stale
         return values
 
     def set_real_time_factor(self, real_time_factor):

@@ -17,14 +17,20 @@ Subscription
     the complementary filter of :mod:`bicycle_sim.control.estimator`; the law runs once per
     encoder message, the state timeout counts those.
 
-Publications (``std_msgs/msg/Float64``, N m, REP-103 signs)
-    ``steer_torque``       positive steers left: the scheduled LQR steer law.
-    ``rear_wheel_torque``  positive drives forward: the PI speed loop on ``target_speed``.
+Publication
+    ``joint_command`` (sensor_msgs/JointState)  one message per state message, stamped with
+        that message's stamp: the efforts [N m, REP-103 signs] of ``steer_joint`` (positive
+        steers left: the scheduled LQR steer law) and ``rear_wheel_joint`` (positive drives
+        forward: the PI speed loop on ``target_speed``).  The stamp lets a simulator in
+        lockstep pair each answer with its state whatever the timing of the two processes.
 
     If no ``state`` message arrives for ``state_timeout`` seconds (wall clock) the node
-    publishes zero torques every ``state_timeout / 5`` seconds, clears the speed integral and
-    warns (throttled) until messages come back; before the first message it does the same
-    but only logs once that it is waiting.
+    publishes zero torques every ``state_timeout / 5`` seconds (stamped with the last state
+    answered, or 0: a simulator in lockstep, which waits for a later one, drops them), clears
+    the speed integral and warns (throttled) until messages come back; before the first
+    message it does the same but only logs once that it is waiting.  In lockstep a simulator
+    that stalls longer than ``state_timeout`` therefore changes the run: keep it above any
+    stall of the machine.
 
 Parameters: :data:`SETTINGS` (``ros2 param describe`` gives units and ranges).  The gains
 are designed at start-up on the exact linearisation of the ``bicycle`` parameter file, which
@@ -39,7 +45,6 @@ from rclpy.clock import Clock, ClockType
 from rclpy.node import Node
 from rclpy.task import Future
 from sensor_msgs.msg import Imu, JointState
-from std_msgs.msg import Float64
 
 from bicycle_sim import control
 from bicycle_sim.control.estimator import SensorEstimator
@@ -49,7 +54,7 @@ from bicycle_sim.errors import ParameterError
 from bicycle_sim.interface import conventions as rc, topics
 from bicycle_sim.interface.settings import resolve_bicycle, SettingSpec
 from bicycle_sim.loop.clock import ns_from_stamp, s_from_ns
-from bicycle_sim.ros.messages import qos_profile
+from bicycle_sim.ros.messages import qos_profile, stamp
 from bicycle_sim.ros.runner import run, StartupError
 from bicycle_sim.ros.settings import declare_settings, validation_result
 
@@ -163,10 +168,10 @@ class BalanceControllerNode(Node):
 
         def qos(name):
             return qos_profile(topics.topic(name).qos)
-        self._pub_steer = self.create_publisher(Float64, 'steer_torque', qos('steer_torque'))
-        self._pub_rear = self.create_publisher(Float64, 'rear_wheel_torque',
-                                               qos('rear_wheel_torque'))
-        self._steer_msg, self._rear_msg = Float64(), Float64()
+        self._pub = self.create_publisher(JointState, topics.JOINT_COMMAND_TOPIC,
+                                          qos(topics.JOINT_COMMAND_TOPIC))
+        self._command = JointState(name=['steer_joint', 'rear_wheel_joint'])
+        self._answered_ns = 0   # the stamp of the last state answered
         if p['input'] == 'state':
             self.create_subscription(JointState, 'state', self._on_state, qos('state'))
         else:
@@ -270,13 +275,15 @@ class BalanceControllerNode(Node):
 
         t7, t6 = self._controller.update(roll, steer, roll_rate, steer_rate, speed, dt)
         _, rear_cmd, steer_cmd = rc.commands_from_torques(0.0, t6, t7)
+        self._answered_ns = stamp_ns
         self._publish(steer_cmd, rear_cmd)
 
     def _publish(self, steer_cmd, rear_cmd):
-        self._steer_msg.data = float(steer_cmd)
-        self._rear_msg.data = float(rear_cmd)
-        self._pub_steer.publish(self._steer_msg)
-        self._pub_rear.publish(self._rear_msg)
+        """Publish the torques as the answer to the state stamped ``_answered_ns``."""
+        msg = self._command
+        msg.header.stamp = stamp(self._answered_ns)
+        msg.effort = [float(steer_cmd), float(rear_cmd)]
+        self._pub.publish(msg)
 
     def _check_state(self):
         silent = time.monotonic() - self._last_arrival

@@ -15,6 +15,11 @@ Subscriptions (``std_msgs/msg/Float64``, N m, REP-103 signs)
                            axis: positive leans the bicycle to the right (REP-103: x forward,
                            y left, z up, right-hand rule about x).
 
+    ``joint_command`` (sensor_msgs/msg/JointState)  the same rear wheel and steer torques as
+                           efforts of ``rear_wheel_joint``/``steer_joint`` in one message,
+                           stamped with the state they answer (lockstep matches the stamp):
+                           :mod:`bicycle_sim.ros.command_inputs`.
+
     A command holds until a new one arrives, for at most ``command_timeout`` seconds of
     simulation time (then it counts as zero).  Non-finite values are dropped (the previous
     value stays) and values beyond ``max_*_torque`` are clamped, each with a throttled warning.
@@ -88,11 +93,11 @@ from bicycle_sim.errors import ParameterError, RecordingError
 from bicycle_sim.interface import settings as st, topics
 from bicycle_sim.interface.settings import SETTINGS
 from bicycle_sim.loop.clock import ns_from_s, s_from_ns
-from bicycle_sim.loop.driver import Driver, Lockstep
+from bicycle_sim.loop.driver import Driver
 from bicycle_sim.loop.realtime import FixedRateScheduler
 from bicycle_sim.loop.simulation import SimulationLoop
-from bicycle_sim.ros.messages import (BicycleMessages, diagnostic_array, message_class,
-                                      qos_profile, Snapshot)
+from bicycle_sim.ros.command_inputs import CommandInputs, THROTTLE as _THROTTLE
+from bicycle_sim.ros.messages import BicycleMessages, diagnostic_array, Snapshot
 from bicycle_sim.ros.outputs import Outputs
 from bicycle_sim.ros.runner import run, StartupError
 from bicycle_sim.ros.sensors import imu_position, SensorOutput
@@ -107,7 +112,6 @@ MAX_LAG = 0.5
 #: GIL switch interval [s] of the node's process: bounds how long the executor thread can keep
 #: the stepping thread waiting (Python's default is 5 ms).
 SWITCH_INTERVAL = 200e-6
-_THROTTLE = 1.0  # s between repeated warnings
 
 
 def make_loop(settings):
@@ -140,15 +144,13 @@ class BicycleSimNode(Node):
         super().__init__(NODE_NAME, **kwargs)
         settings = declare_settings(self, SETTINGS)
         self._loop, self._messages, self._bicycle_path = make_loop(settings)
-        SensorOutput.attach(self._loop, settings, lambda *args: self._out.send(*args))
+        sensors = SensorOutput.attach(self._loop, settings, lambda *args: self._out.send(*args))
         self._rate_hz = self._loop.rate_hz
         self._scheduler = FixedRateScheduler(1.0 / self._rate_hz, settings['real_time_factor'],
                                              max_lag=MAX_LAG)
-        self._lockstep = (Lockstep(settings['lockstep_timeout'], self._command_sources,
-                                   self._on_lockstep_timeout)
-                          if settings['lockstep'] else None)
-        self._sources = (0.0, ())
         self._create_interfaces(settings)
+        if sensors is not None and self._lockstep is not None:
+            sensors.on_reading = self._lockstep.sent   # a controller may answer the readings
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._diag_last = (time.monotonic(), time.process_time(), self._loop.clock_ns)
         self._wall_start = time.monotonic()
@@ -189,12 +191,8 @@ class BicycleSimNode(Node):
         """Publishers and subscriptions from the topic table; the services."""
         specs = topics.enabled(settings)
         self._out = Outputs(self, specs)
-        for spec in specs:
-            if spec.direction == 'subscribed':
-                self.create_subscription(
-                    message_class(spec.type), spec.name,
-                    lambda msg, name=spec.name: self._on_command(name, msg),
-                    qos_profile(spec.qos))
+        self._commands = CommandInputs(self, self._loop, specs, settings)
+        self._lockstep = self._commands.lockstep
         self.create_service(Trigger, 'reset', self._on_reset)
         self.create_service(SetBool, 'pause', self._on_pause)
         self._control = SimulationControl(self, self._loop, self._messages.robot,
@@ -213,7 +211,7 @@ class BicycleSimNode(Node):
             self.get_logger().info(f'recording to {path}')
         if settings['foxglove_port']:
             port = self._out.start_view(
-                settings['foxglove_port'], settings['foxglove_address'], self._receive,
+                settings['foxglove_port'], settings['foxglove_address'], self._commands.receive,
                 dict(settings, robot_description=self._messages.robot_description.data),
                 lambda text: self.get_logger().warn(text, throttle_duration_sec=_THROTTLE))
             self.get_logger().info(f'Foxglove WebSocket server on ws://'
@@ -315,10 +313,10 @@ class BicycleSimNode(Node):
         order they happened (a reset at a frozen clock is after the states before it).
         """
         out = self._out
-        if self._lockstep is not None:
-            self._lockstep.expect()
         with self._loop.lock:
             snap = Snapshot(self._loop.sim, self._loop.clock_ns)
+            if self._lockstep is not None:
+                self._lockstep.expect(snap.clock_ns)
             messages = list(self._messages.update(snap).items())
             if '/clock' in out:
                 messages.append(('/clock', self._messages.clock))
@@ -363,23 +361,6 @@ class BicycleSimNode(Node):
     # --------------------------------------------------------------------------------------
     # callbacks (executor thread)
 
-    def _on_command(self, name, msg):
-        self._receive(name, msg.data)
-
-    def _receive(self, name, value):
-        """A torque command from a subscription or the Foxglove view (any thread)."""
-        warning = self._loop.receive(name, value)
-        if self._lockstep is not None:
-            self._lockstep.received(name)
-        # One call site per kind: rclpy throttles per call site.
-        if warning is None:
-            return
-        kind, text = warning
-        if kind == 'dropped':
-            self.get_logger().warn(text, throttle_duration_sec=_THROTTLE)
-        else:
-            self.get_logger().warn(text, throttle_duration_sec=_THROTTLE)
-
     def _on_reset(self, request, response):
         try:
             self._loop.reset()
@@ -416,25 +397,6 @@ class BicycleSimNode(Node):
             self._driver.set_real_time_factor(changes['real_time_factor'])
         if 'lockstep_timeout' in changes and self._lockstep is not None:
             self._lockstep.timeout = float(changes['lockstep_timeout'])
-
-    def _on_lockstep_timeout(self, missing):
-        self.get_logger().warn(
-            f'lockstep: no answer on {", ".join(missing)} within lockstep_timeout '
-            f'{self._lockstep.timeout:g} s at clock {s_from_ns(self._loop.clock_ns):.3f} s '
-            f'({self._lockstep.timeouts} timeouts); stepping on',
-            throttle_duration_sec=_THROTTLE)
-
-    def _command_sources(self):
-        """The command topics that have a publisher (lockstep waits for those); asked of the
-        graph at every publication while nothing moves, every 0.5 s of wall time while
-        running."""
-        now = time.monotonic()
-        checked, names = self._sources
-        if now - checked > 0.5 or not self._loop.running:
-            names = tuple(name for name in topics.COMMAND_TOPICS if self.count_publishers(
-                self.resolve_topic_name(name)) > 0)
-            self._sources = (now, names)
-        return names
 
 
 def main(args=None):

@@ -104,6 +104,8 @@ class SensorOutput:
         self.messages = SensorMessages(self.suite, settings['frame_prefix'])
         self.send = send
         self.loop = loop
+        #: Called with each reading's stamp [ns] before it goes out (lockstep's ``sent``).
+        self.on_reading = None
         loop.sensors = self.suite
         loop.on_sensors = self.deliver
 
@@ -122,4 +124,6 @@ class SensorOutput:
         """Send the readings due now (the loop's ``on_sensors``)."""
         for kind, reading in readings:
             topic, data = self.messages.pack(kind, reading)
+            if self.on_reading is not None:
+                self.on_reading(reading.stamp_ns)
             self.send(topic, data, self.loop.clock_ns)
