@@ -9,15 +9,19 @@ Two runs of the installed executable, each observed over DDS by a small probe no
      with the least transport delay) between the first and last 5 s windows is the drift
      (transport jitter cancels out; target < 1 ms over the run);
    - the node's own loop statistics, from its last ``diagnostics`` message and the summary it
-     logs at shutdown: step lateness p50 / p99 / max, missed deadlines (caught up: no drift),
+     logs at shutdown: lateness p50 / p99 / max of the wake-ups for publications (the loop
+     wakes for the steps anybody sees and for commands), missed deadlines (caught up: no drift),
      resynchronisations / dropped steps (the only source of drift);
    - the node's CPU share of one core, from ``/proc/<pid>/stat`` (utime + stime) over the
-     measurement window (target < 25 %).
+     measurement window (goal <= 8 %, with p99 lateness <= 0.5 ms); the probe subscribes to
+     ``/clock`` only, so the node builds no state messages (nobody would receive them);
+   then again for ``--state-duration`` s with the probe subscribed to ``state`` as a
+   controller is: the node builds every state message at each publication.
 2. as fast as possible (``real_time_factor`` 0, with ``/clock``) for ``--afap-duration``
    seconds: the real-time factor reached (simulation seconds per wall second, publishing
    included), from ``/clock`` and the node's diagnostics.
 3. real time again with ``record`` on, for ``--record-duration`` seconds: the recording's
-   cost, as the change in CPU share and step lateness against run 1.
+   cost, as the change in CPU share and lateness against run 1.
 4. throughput as fast as possible with recording, ``--throughput-duration`` simulated seconds
    (default 20; 0 skips) at 1 kHz steps / 100 Hz publications, best of ``--repeats``:
    - the node (``real_time_factor`` 0, ``record``), simulated seconds per wall second from
@@ -98,6 +102,16 @@ class Probe:
             self.executor.spin()
         except (ExternalShutdownException, KeyboardInterrupt):
             pass
+
+    def subscribe_state(self):
+        """Subscribe to ``state`` as a controller does (the node then builds the state
+        messages at every publication)."""
+        from sensor_msgs.msg import JointState
+        self.states = 0
+        self.node.create_subscription(JointState, 'state', self._on_state, 10)
+
+    def _on_state(self, msg):
+        self.states += 1
 
     def _on_clock(self, msg):
         self.clock.append((time.monotonic(), msg.clock.sec + 1e-9 * msg.clock.nanosec))
@@ -271,6 +285,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('--duration', type=float, default=60.0,
                         help='real-time measurement [s] (default 60)')
+    parser.add_argument('--state-duration', type=float, default=30.0,
+                        help='real time with a subscriber on state [s] (default 30; 0 skips)')
     parser.add_argument('--afap-duration', type=float, default=10.0,
                         help='as-fast-as-possible measurement [s] (default 10; 0 skips)')
     parser.add_argument('--rate', type=int, default=1000, help='rate_hz (default 1000)')
@@ -310,6 +326,13 @@ def main(argv=None):
             results['real_time'] = run_node(probe, args.duration,
                                             {**base, 'real_time_factor': 1.0},
                                             Path(tmp) / 'rt.log')
+            if args.state_duration > 0:
+                print(f'real time, a subscriber on state: {args.state_duration:g} s ...',
+                      flush=True)
+                probe.subscribe_state()
+                results['state_subscriber'] = run_node(
+                    probe, args.state_duration, {**base, 'real_time_factor': 1.0},
+                    Path(tmp) / 'state.log')
             if args.afap_duration > 0:
                 print(f'as fast as possible: {args.afap_duration:g} s ...', flush=True)
                 results['as_fast_as_possible'] = run_node(
@@ -341,7 +364,15 @@ def main(argv=None):
         value = s.get(key, d.get(key, '?'))
         print(f'  {key:<38}{value:>14}')
     print(f'{"  node CPU [% of one core]":<40}'
-          f'{rt.get("cpu_percent_of_one_core", float("nan")):>14.1f}   (target < 25)')
+          f'{rt.get("cpu_percent_of_one_core", float("nan")):>14.1f}   (goal <= 8; '
+          'p99 lateness goal <= 500 us)')
+    if 'state_subscriber' in results:
+        sub = results['state_subscriber']
+        s3 = sub.get('shutdown_summary') or {}
+        print(f'{"real time, a subscriber on state":<40}')
+        print(f'{"  node CPU [% of one core]":<40}'
+              f'{sub.get("cpu_percent_of_one_core", float("nan")):>14.1f}   (goal <= 8)')
+        print(f'  {"lateness_p99_us":<38}{s3.get("lateness_p99_us", "?"):>14}')
     if 'as_fast_as_possible' in results:
         af = results['as_fast_as_possible']
         print(f'{"as fast as possible":<40}')

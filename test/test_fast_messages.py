@@ -263,3 +263,14 @@ def test_a_topic_without_subscribers_is_not_published_but_a_latched_one_is():
     pose.count = 0
     out.deliver('pose', b'3', 0)
     assert pose.sent == [b'2'] and pose.asked == 3
+
+
+@pytest.mark.parametrize('topics', [['state'], ['joint_states', 'state'], ['state', 'pose']])
+def test_only_the_wanted_topics_are_built_with_the_same_bytes(bicycle, topics):
+    sim, messages = bicycle
+    sim.reset(roll=0.1, roll_rate=0.5, speed=4.0)
+    sim.step(37, steer_torque=0.3)
+    full = messages.update(Snapshot(sim, 123_456_789))
+    part = messages.update(Snapshot(sim, 123_456_789), topics)
+    assert set(part) == (set(topics) if set(topics) <= {'joint_states', 'state'} else set(full))
+    assert all(part[topic] == full[topic] for topic in part)

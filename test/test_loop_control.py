@@ -230,3 +230,57 @@ def test_lockstep_takes_an_answer_to_a_reading_of_the_period_even_before_the_sta
     gate.timeout = 0.01
     gate.expect(30_000_000)
     assert not gate.wait(stop) and gate.timeouts == 1 and gate.missing == ('joint_command',)
+
+
+def test_real_time_wakes_for_publications_and_commands_and_steps_as_at_every_deadline():
+    """At real_time_factor 2 for 0.4 s of simulated time, steer torques submitted from
+    another thread at random times: each acts from the step due when it arrived, the
+    stepping thread wakes about once per publication or command (not once per step), and
+    the published states equal a plain Simulator stepped with the torques switched at the
+    same steps (bit for bit)."""
+    import random
+    import threading
+    import time
+    from bicycle_sim.loop.driver import Driver
+    from bicycle_sim.loop.realtime import FixedRateScheduler
+    loop = SimulationLoop(Simulator(), st.defaults())
+    scheduler = FixedRateScheduler(0.001, 2.0)
+    driver = Driver(loop, scheduler, end_ns=400_000_000)
+    driver.on_end = driver.stop.set
+    published, applied, arrivals = [], [], []
+    loop.on_publish = lambda: published.append((loop.sim.steps, loop.sim.q.copy()))
+    loop.on_command = lambda name, value, clock_ns: applied.append((loop.sim.steps, value))
+
+    def commands():
+        rng = random.Random(5)
+        while not driver.stop.is_set() and len(arrivals) < 20:
+            time.sleep(rng.uniform(0.002, 0.012))
+            value = rng.uniform(-0.5, 0.5)
+            arrivals.append(time.monotonic())
+            driver.submit(lambda value=value: loop.receive('steer_torque', value))
+    sender = threading.Thread(target=commands)
+    stepping = threading.Thread(target=driver.run)
+    # A wake-up whose command was taken before it was signalled (submit appends, then
+    # signals): the next sleep ends at once and must not leave the loop awake for good.
+    driver._wake.set()
+    stepping.start()
+    sender.start()
+    stepping.join(30.0)
+    sender.join(5.0)
+    assert not stepping.is_alive() and loop.sim.steps == 400
+    due = [int((t - scheduler.origin) * 2.0 / 0.001 + 1e-9) for t in arrivals[:len(applied)]]
+    late = [steps - d for (steps, _), d in zip(applied, due)]
+    assert len(applied) >= 15 and min(late) >= 0 and max(late) <= 10
+    assert sum(x == 0 for x in late) >= 0.8 * len(late)   # on time unless the thread was busy
+    assert len(published) == 40
+    assert driver.wakeups <= len(published) + len(applied) + 5, driver.wakeups
+    # The same commands at the same steps, stepped in order: exactly the published states.
+    reference, pending = SimulationLoop(Simulator(), st.defaults()), list(applied)
+    for steps, q in published:
+        while pending and pending[0][0] <= steps:
+            at, value = pending.pop(0)
+            reference.advance(at - reference.sim.steps)
+            reference.receive('steer_torque', value)
+        reference.advance(steps - reference.sim.steps)
+        assert np.array_equal(reference.sim.q, q)
+    assert np.max(np.abs(published[-1][1] - published[0][1])) > 0.1

@@ -179,3 +179,14 @@ def test_reduce_timer_slack_returns_a_bool():
     assert realtime.reduce_timer_slack() in (True, False)
     if sys.platform.startswith('linux'):
         assert realtime.reduce_timer_slack() is True
+
+
+def test_sleep_until_ends_early_when_woken():
+    import threading
+    wake = threading.Event()
+    wake.set()
+    start = time.monotonic()
+    assert not sleep_until(start + 10.0, spin=0.001, wake=wake)
+    assert time.monotonic() - start < 1.0
+    wake.clear()
+    assert sleep_until(time.monotonic() + 0.002, spin=0.001, wake=wake)

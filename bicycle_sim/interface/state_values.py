@@ -109,17 +109,8 @@ class StateValues:
         fixed).
         """
         q, u, P, R = q.tolist(), u.tolist(), P.ravel().tolist(), R.ravel().tolist()
-        t4, t6, t7 = (float(torques['roll_torque']), float(torques['rear_wheel_torque']),
-                      float(torques['steer_torque']))
-        # conventions.joint_positions / joint_velocities (q's indices for both) / efforts
-        angles = [-1.0 * q[names.REAR_WHEEL], -1.0 * q[names.STEER],
-                  -1.0 * q[names.FRONT_WHEEL]]
-        joints = angles + [-1.0 * u[names.REAR_WHEEL], -1.0 * u[names.STEER],
-                           -1.0 * u[names.FRONT_WHEEL], -t6, -t7, 0.0]
-        efforts = self._efforts[:]
-        for (index, sign), torque in zip(self._actuated, (t4, t6, t7)):
-            efforts[index] = sign * torque
-        state = list(map(operator.mul, q + u, self._signs)) + efforts
+        joints, state = self._joints_state(q, u, torques)
+        angles = joints[:3]
 
         # Every general 3x3 product at once: the base rotation, the moving joints, the wheel
         # markers, and the first product of RobotModel.base_rotation(q).
@@ -145,6 +136,23 @@ class StateValues:
         base = ends[0] + quats[0]
         return (joints, state, base, twist, self._markers(ends, centres, quats, P),
                 [max(length, 1e-3) for length in lengths], quats[1] + quats[2] + quats[3])
+
+    def joints_state(self, q, u, torques):
+        """Only the numbers of joint_states (9) and state (24), as :meth:`compute` gives
+        them (without the geometry)."""
+        return self._joints_state(q.tolist(), u.tolist(), torques)
+
+    def _joints_state(self, q, u, torques):
+        t4, t6, t7 = (float(torques['roll_torque']), float(torques['rear_wheel_torque']),
+                      float(torques['steer_torque']))
+        # conventions.joint_positions / joint_velocities (q's indices for both) / efforts
+        joints = [-1.0 * q[names.REAR_WHEEL], -1.0 * q[names.STEER], -1.0 * q[names.FRONT_WHEEL],
+                  -1.0 * u[names.REAR_WHEEL], -1.0 * u[names.STEER], -1.0 * u[names.FRONT_WHEEL],
+                  -t6, -t7, 0.0]
+        efforts = self._efforts[:]
+        for (index, sign), torque in zip(self._actuated, (t4, t6, t7)):
+            efforts[index] = sign * torque
+        return joints, list(map(operator.mul, q + u, self._signs)) + efforts
 
     @staticmethod
     def _roll_frame(q):

@@ -3,7 +3,12 @@
 :class:`Driver` is the node's stepping thread: it ticks the loop
 
 * in real time (``real_time_factor > 0``): locked to the wall clock times the factor by a
-  :class:`~bicycle_sim.loop.realtime.FixedRateScheduler` (late ticks caught up, counted);
+  :class:`~bicycle_sim.loop.realtime.FixedRateScheduler` (late ticks caught up, counted).  It
+  wakes at the deadline of the next tick anybody sees (a publication, a sensor reading, the
+  end) and when a command arrives (:meth:`Driver.submit`), and runs the ticks due by then: a
+  command acts from the step due at its arrival, exactly as if every step had run at its
+  deadline, and nothing between two wake-ups is observable, so the published run is that of
+  stepping at every deadline with a tenth of the wake-ups (1 kHz steps, 100 Hz publication);
 * as fast as possible (``real_time_factor == 0``), a publication period per tick call, and in
   **lockstep** (:class:`Lockstep`): after each publication it waits until every torque topic
   that has a publisher has answered (``joint_command``: stamped with a message of the period),
@@ -17,6 +22,7 @@ While nothing moves at ``real_time_factor == 0`` (paused, fallen) it publishes a
 publication rate of the wall clock, so subscribers still see the frozen state.
 """
 
+import collections
 import threading
 import time
 
@@ -169,6 +175,11 @@ class Driver:
         self._pending_rtf = None
         self._ended = False
         self._was_running = loop.running
+        self._commands = collections.deque()   # (arrival [monotonic s], apply) in real time
+        self._wake = threading.Event()
+        #: Times the real-time loop woke up (for a publication, a sensor reading, the end, a
+        #: command, or the 50 ms cap on one sleep).
+        self.wakeups = 0
 
     def statistics(self, wall_start):
         """The loop statistics (the node's diagnostics values) as a dict of strings and ints;
@@ -183,6 +194,7 @@ class Driver:
             'wall_time': f'{now - wall_start:.6f}',
             'real_time_factor_target': f'{self.scheduler.real_time_factor:g}',
             'steps': s['ticks'],
+            'wakeups': self.wakeups,
             'missed_deadlines': s['missed_deadlines'],
             'resynchronisations': s['resynchronisations'],
             'dropped_steps': s['dropped_ticks'],
@@ -198,6 +210,53 @@ class Driver:
             values['lockstep_timeouts'] = self.lockstep.timeouts
             values['lockstep_stale'] = self.lockstep.stale
         return values
+
+    def submit(self, apply):
+        """Take a command: ``apply()`` puts it into the loop (any thread).
+
+        As fast as possible it is applied at once.  In real time the stepping thread applies
+        it, woken for it, after the steps that were due when it arrived: so it acts from the
+        step it would have acted from had every step run at its deadline.
+        """
+        if self.scheduler.real_time_factor == 0.0:
+            apply()
+            return
+        self._commands.append((time.monotonic(), apply))
+        self._wake.set()
+
+    def _take_commands(self):
+        """Apply the commands that came, each after the steps due at its arrival."""
+        loop, scheduler = self.loop, self.scheduler
+        self._wake.clear()   # before the queue is read: a command after this sets it again
+        while self._commands:
+            arrival, apply = self._commands.popleft()
+            if scheduler.real_time_factor > 0.0 and loop.running and not loop.granting:
+                self._run_ticks(scheduler.due(arrival))
+            apply()
+
+    def _ticks_to_output(self):
+        """Ticks (>= 1) to the next one anybody sees: a publication, a sensor reading,
+        the end of the run."""
+        loop = self.loop
+        n = loop.ticks_to_publication()
+        if loop.sensors is not None and loop.running:
+            n = min(n, loop.sensors.steps_until_event())
+        return max(1, self._ticks(n))
+
+    def _real_time_tick(self):
+        """Real time: sleep until the next tick anybody sees or a command arrives; run the
+        ticks due by then.  The ticks in between run late, at that wake-up, with the torques
+        they would have had at their deadlines, so what is published is what stepping at
+        every deadline would publish, for a tenth of the wake-ups."""
+        scheduler = self.scheduler
+        first = self._ticks_to_output()
+        sleep_until(scheduler.next_deadline(first), spin=self.spin, max_sleep=0.05,
+                    wake=self._wake)
+        self.wakeups += 1
+        start = scheduler.ticks
+        self._take_commands()   # (clears the wake-up: a stale one would busy-loop)
+        first = max(1, first - (scheduler.ticks - start))
+        self._run_ticks(scheduler.poll(time.monotonic(), first=first))
 
     def set_real_time_factor(self, real_time_factor):
         """Change the real-time factor (from any thread; applied by the stepping thread)."""
@@ -231,6 +290,8 @@ class Driver:
             if self._pending_rtf is not None:
                 rtf, self._pending_rtf = self._pending_rtf, None
                 scheduler.set_real_time_factor(rtf, time.monotonic())
+            if self._commands:
+                self._take_commands()
             if loop.granting:
                 loop.tick(loop.ticks_to_publication())
                 if not loop.granting:   # done: real time goes on from now
@@ -248,10 +309,9 @@ class Driver:
                 scheduler.restart(time.monotonic())
             self._was_running = running
             if scheduler.real_time_factor > 0.0:
-                if not sleep_until(scheduler.next_deadline(), spin=self.spin, max_sleep=0.05):
-                    continue
-                n = scheduler.poll(time.monotonic())
-            elif running:
+                self._real_time_tick()
+                continue
+            if running:
                 n = loop.ticks_to_publication()
             else:   # as fast as possible, but nothing to step: publish at the wall rate
                 self.stop.wait(loop.publish_ratio / loop.rate_hz)

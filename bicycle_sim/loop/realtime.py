@@ -13,11 +13,14 @@ there is no drift: a late wake-up is caught up by running every tick that is due
 Terms used in the statistics (:class:`LoopStatistics`):
 
 ``lateness``
-    Wall-clock time [s] between a wake-up's first due tick's deadline and the moment it is run.
+    Wall-clock time [s] between the deadline of the tick a wake-up is for and the moment it
+    is run.  The node wakes for the ticks that anybody sees (a publication, a sensor reading,
+    the end of the run) and for commands: the ticks in between nobody observes, so they are
+    run at the next wake-up (see :class:`bicycle_sim.loop.driver.Driver`).
 ``missed deadlines``
     Ticks run only after the deadline of the following tick had passed as well (a wake-up that
-    finds ``n`` ticks due counts ``n - 1``); they were caught up, so the simulation clock did
-    not drift.
+    finds ``n`` ticks due after the one it is for counts ``n``); they were caught up, so the
+    simulation clock did not drift.
 ``resynchronisations`` / ``dropped ticks``
     When the loop falls behind by more than ``max_lag`` seconds of wall-clock time (a stopped
     process, a debugger, an overloaded machine), catching up would freeze the published output
@@ -197,9 +200,9 @@ class FixedRateScheduler:
             return None
         return self._origin + k * self.period / self._rtf
 
-    def next_deadline(self):
-        """Wall-clock deadline [s] of the next tick (None if unthrottled)."""
-        return self.deadline(self._k + 1)
+    def next_deadline(self, ticks=1):
+        """Wall-clock deadline [s] of the tick ``ticks`` ahead (None if unthrottled)."""
+        return self.deadline(self._k + ticks)
 
     def lag(self, now=None):
         """Wall-clock time [s] by which the ticks run trail ``now`` (default: the last poll).
@@ -215,28 +218,42 @@ class FixedRateScheduler:
                 return 0.0
         return (now - self._origin) - self._k * self.period / self._rtf
 
-    def poll(self, now, limit=None):
+    def due(self, now):
+        """How many ticks are due at ``now`` (0 unthrottled); nothing is recorded."""
+        if self._rtf == 0.0:
+            return 0
+        return max(0, int(math.floor((now - self._origin) * self._rtf / self.period + _EPS))
+                   - self._k)
+
+    def poll(self, now, limit=None, first=1):
         """Return how many ticks are due at ``now`` and record the wake-up statistics.
 
-        Unthrottled (``real_time_factor == 0``) it returns ``limit`` (default 1).  A due count
-        above ``max_lag`` worth of ticks triggers a resynchronisation: 1 is returned and the
-        origin moves so that the grid continues from ``now``.
+        ``first``: the tick ahead that the wake-up is for (the next one anybody sees; the
+        ticks before it are run at the wake-up too).  Its lateness is recorded, and the ticks
+        due after it count as missed; before it is due nothing is recorded.
+        Unthrottled (``real_time_factor == 0``) it returns ``limit`` (default 1).  A lateness
+        above ``max_lag`` triggers a resynchronisation: the ticks after ``first`` are dropped
+        and the origin moves so that the grid continues from ``now``.
         """
         if self._rtf == 0.0:
             return 1 if limit is None else int(limit)
         self._last_poll = now
-        elapsed_ticks = (now - self._origin) * self._rtf / self.period
-        due = int(math.floor(elapsed_ticks + _EPS)) - self._k
-        if due <= 0:
-            return 0
-        lateness = now - self.deadline(self._k + 1)
-        self.statistics.record_wakeup(lateness, due)
+        due = self.due(now)
+        if due < first:
+            return due
+        lateness = now - self.deadline(self._k + first)
+        self.statistics.record_wakeup(lateness, due - first + 1)
         if lateness > self.max_lag:
-            self.statistics.record_resynchronisation(due - 1)
-            # Tick k + 1 is run now: move the origin so that its deadline is now.
-            self._origin = now - (self._k + 1) * self.period / self._rtf
-            due = 1
+            self.statistics.record_resynchronisation(due - first)
+            # Tick k + first is run now: move the origin so that its deadline is now.
+            self._origin = now - (self._k + first) * self.period / self._rtf
+            due = first
         return due
+
+    @property
+    def ticks(self):
+        """Ticks run since the origin of the current grid."""
+        return self._k
 
     def advance(self, n):
         """Record that ``n`` ticks were run."""
@@ -245,19 +262,26 @@ class FixedRateScheduler:
         self.statistics.record_ticks(n)
 
 
-def sleep_until(deadline, clock=time.monotonic, sleep=time.sleep, spin=0.0, max_sleep=None):
+def sleep_until(deadline, clock=time.monotonic, sleep=time.sleep, spin=0.0, max_sleep=None,
+                wake=None):
     """Wait until ``clock() >= deadline``: sleep until ``spin`` [s] before it, then busy-wait.
 
     ``max_sleep`` [s] caps one sleep so the caller can check for a stop request; the function
-    then returns early (False).  Returns True when the deadline was reached.
+    then returns early (False).  With ``wake`` (a threading.Event) the sleep is a wait on it,
+    and ends early (False) when it is set.  Returns True when the deadline was reached.
     """
     remaining = deadline - clock()
     if remaining - spin > 0.0:
         nap = remaining - spin
-        if max_sleep is not None and nap > max_sleep:
-            sleep(max_sleep)
+        capped = max_sleep is not None and nap > max_sleep
+        if capped:
+            nap = max_sleep
+        if wake is None:
+            sleep(nap)
+        elif wake.wait(nap):
+            return False
+        if capped:
             return clock() >= deadline
-        sleep(nap)
     while clock() < deadline:
         pass
     return True

@@ -1,8 +1,10 @@
 """The node's torque command inputs: the Float64 topics, the stamped ``joint_command``, lockstep.
 
 Every command goes to :meth:`bicycle_sim.loop.simulation.SimulationLoop.receive` (which clamps,
-drops non-finite values and records it on its command topic); in lockstep each one taken is
-reported to the :class:`bicycle_sim.loop.driver.Lockstep`, which the stepping thread waits on.
+drops non-finite values and records it on its command topic) through the stepping thread's
+:meth:`bicycle_sim.loop.driver.Driver.submit` (in real time it acts from the step that was due
+when it arrived); in lockstep each one taken is reported to the
+:class:`bicycle_sim.loop.driver.Lockstep`, which the stepping thread waits on.
 
 ``joint_command`` (sensor_msgs/msg/JointState) sets the efforts of ``rear_wheel_joint`` and/or
 ``steer_joint`` (the signs of ``joint_states``, equal to the command topics') in one message,
@@ -34,6 +36,9 @@ class CommandInputs:
                                   self._on_lockstep_timeout)
                          if settings['lockstep'] else None)
         self._source_cache = (float('-inf'), {})
+        #: ``submit(apply)`` runs ``apply()``, which puts a command into the loop: at once by
+        #: default; the node hands it to its stepping thread (``Driver.submit``).
+        self.submit = _at_once
         self.names = []
         for spec in specs:
             if spec.direction != 'subscribed':
@@ -50,7 +55,7 @@ class CommandInputs:
     def receive(self, name, value):
         """A torque command on the Float64 topic ``name`` (a subscription or the Foxglove
         view; any thread)."""
-        self._apply(name, value)
+        self.submit(lambda: self._apply(name, value))
         if self.lockstep is not None:
             self.lockstep.received(name)
 
@@ -64,8 +69,7 @@ class CommandInputs:
         lockstep = self.lockstep
         if lockstep is not None and not lockstep.accepts(ns_from_stamp(msg.header.stamp)):
             return
-        for name, value in values.items():
-            self._apply(name, value)
+        self.submit(lambda: [self._apply(name, value) for name, value in values.items()])
         if lockstep is not None:
             lockstep.received(topics.JOINT_COMMAND_TOPIC)
 
@@ -98,3 +102,7 @@ class CommandInputs:
                       for name in self.names}
             self._source_cache = (now, counts)
         return counts
+
+
+def _at_once(apply):
+    apply()

@@ -75,13 +75,20 @@ def diagnostic_array(name, hardware_id, values, clock_ns, recording_error=None):
 class Snapshot:
     """What the messages need from the simulator at one instant (one geometry evaluation)."""
 
-    __slots__ = ('clock_ns', 'q', 'u', 'torques', 'geometry')
+    __slots__ = ('clock_ns', 'q', 'u', 'torques', '_sim', '_geometry')
 
     def __init__(self, sim, clock_ns):
         self.clock_ns = clock_ns
         self.q, self.u, self.torques = sim.q, sim.u, sim.torques
-        #: ``Simulator.geometry()``: the points (7, 3) and the body rotations (4, 3, 3).
-        self.geometry = sim.geometry()
+        self._sim, self._geometry = sim, None
+
+    @property
+    def geometry(self):
+        """``Simulator.geometry()`` at the snapshot (evaluated on first use, which must be
+        before the simulator steps on): the points (7, 3) and the body rotations (4, 3, 3)."""
+        if self._geometry is None:
+            self._geometry = self._sim.geometry()
+        return self._geometry
 
     @property
     def points(self):
@@ -92,6 +99,10 @@ class Snapshot:
     def bodies(self):
         """``Simulator.body_poses()`` at the snapshot."""
         return body_poses_of(*self.geometry)
+
+
+#: The state topics whose numbers need no geometry evaluation.
+_WITHOUT_GEOMETRY = frozenset({'joint_states', 'state'})
 
 
 class BicycleMessages:
@@ -159,20 +170,31 @@ class BicycleMessages:
             transform.header.stamp = t
         return dict(zip(STATIC_TOPICS, (self.robot_description, self.tf_static)))
 
-    def update(self, snap):
+    def update(self, snap, topics=None):
         """The state topics' CDR bytes at a :class:`Snapshot`: {relative topic: bytes}, the
-        bytes of the messages :meth:`update_messages` fills (and :attr:`clock`'s)."""
+        bytes of the messages :meth:`update_messages` fills (and :attr:`clock`'s).  With
+        ``topics`` only within joint_states and state, only those (no geometry is needed)."""
         stamp = stamp_from_ns(snap.clock_ns)
-        joints, state, base, twist, markers, lengths, transforms = self._values.compute(
-            snap.q, snap.u, snap.torques, *snap.geometry)
         t = self._templates
         self.clock = t['/clock'].pack(stamp)
+        if topics is not None and set(topics) <= _WITHOUT_GEOMETRY:
+            joints, state = self._values.joints_state(snap.q, snap.u, snap.torques)
+            return {name: t[name].pack(stamp, values)
+                    for name, values in (('joint_states', joints), ('state', state))
+                    if name in topics}
+        joints, state, base, twist, markers, lengths, transforms = self._values.compute(
+            snap.q, snap.u, snap.torques, *snap.geometry)
         return {'joint_states': t['joint_states'].pack(stamp, joints),
                 'state': t['state'].pack(stamp, state),
                 'pose': t['pose'].pack(stamp, base),
                 'odom': t['odom'].pack(stamp, base, twist),
                 'markers': t['markers'].pack(stamp, markers, lengths),
                 '/tf': t['/tf'].pack(stamp, base, transforms)}
+
+    def clock_at(self, clock_ns):
+        """Only :attr:`clock` (its CDR bytes) at ``clock_ns``: when no state topic is wanted."""
+        self.clock = self._templates['/clock'].pack(stamp_from_ns(clock_ns))
+        return self.clock
 
     def update_messages(self, snap):
         """Fill the messages from a :class:`Snapshot`; return {relative topic: message}."""

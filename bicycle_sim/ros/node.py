@@ -164,6 +164,7 @@ class BicycleSimNode(Node):
                   if settings['duration'] > 0.0 else None)
         self._driver = Driver(self._loop, self._scheduler, SPIN_WAIT, self._lockstep, end_ns,
                               on_end=self._on_duration)
+        self._commands.submit = self._driver.submit
         #: ``writing PATH failed after N messages: REASON`` once the recording failed.
         self.recording_error = None
         self._start_outputs(settings)
@@ -309,21 +310,27 @@ class BicycleSimNode(Node):
     def _publish(self):
         """Publish (and record) the current state on every state topic and /clock.
 
-        Recorded under the loop's lock, as events and commands are: the file has them in the
-        order they happened (a reset at a frozen clock is after the states before it).
+        The state messages are built only when one of them is wanted (recorded, served live or
+        subscribed).  Recorded under the loop's lock, as events and commands are: the file has
+        them in the order they happened (a reset at a frozen clock is after the states before
+        it).
         """
         out = self._out
         with self._loop.lock:
-            snap = Snapshot(self._loop.sim, self._loop.clock_ns)
+            clock_ns = self._loop.clock_ns
             if self._lockstep is not None:
-                self._lockstep.expect(snap.clock_ns)
-            messages = list(self._messages.update(snap).items())
+                self._lockstep.expect(clock_ns)
+            messages, wanted = [], out.wanted(topics.STATE_TOPICS)
+            if wanted:   # else nobody would receive them
+                messages = list(self._messages.update(
+                    Snapshot(self._loop.sim, clock_ns), wanted).items())
             if '/clock' in out:
-                messages.append(('/clock', self._messages.clock))
-            messages = [(t, out.prepare(t, m, snap.clock_ns)) for t, m in messages]
+                messages.append(('/clock', self._messages.clock_at(clock_ns)
+                                 if not messages else self._messages.clock))
+            messages = [(t, out.prepare(t, m, clock_ns)) for t, m in messages]
         for topic, payload in messages:
-            out.deliver(topic, payload, snap.clock_ns)
-        out.broadcast_time(snap.clock_ns)
+            out.deliver(topic, payload, clock_ns)
+        out.broadcast_time(clock_ns)
 
     def _send_event(self, kind, info):
         """Publish (and record) a loop event as JSON on ``events`` (under the loop's lock)."""

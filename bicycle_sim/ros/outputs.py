@@ -98,6 +98,14 @@ class Outputs:
                 payload = serialize_message(payload)
             self.view.publish(self.names[topic], payload, clock_ns)
 
+    def wanted(self, topics):
+        """Those of ``topics`` needed now: all while recording or serving live, else the
+        latched and the subscribed ones (the node builds no others)."""
+        topics = [topic for topic in topics if topic in self.publishers]
+        if self.recorder is not None or self.view is not None:
+            return topics
+        return [topic for topic in topics if self.subscribed(topic)]
+
     def subscribed(self, topic):
         """True if the topic is latched or has a matched subscription now."""
         return topic in self._always or self.publishers[topic].get_subscription_count() > 0

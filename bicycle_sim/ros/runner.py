@@ -11,7 +11,7 @@ from bicycle_sim.errors import BicycleSimError
 
 #: The longest [s] the main loop waits between looks at the stop conditions (a signal is
 #: handled, and a ``finished`` set from another thread noticed, within about this long).
-POLL = 0.05
+POLL = 0.2
 
 
 class StartupError(BicycleSimError):
