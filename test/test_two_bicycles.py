@@ -58,7 +58,8 @@ def bikes(tmp_path_factory):
              for ns, (prefix, y) in BIKES.items()]
     listener = Listener()
     try:
-        wait_until(lambda: all(listener.got[f'{ns}/pose'] for ns in BIKES)
+        wait_until(lambda: all(listener.got[f'{ns}/pose'] and
+                               listener.got[f'{ns}/robot_description'] for ns in BIKES)
                    and len(listener.got['/tf_static']) >= 2, 60.0, 'both bicycles')
         for ns in BIKES:
             assert listener.pause[ns].wait_for_service(timeout_sec=30.0)
