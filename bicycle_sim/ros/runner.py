@@ -10,7 +10,7 @@ from rclpy.signals import SignalHandlerOptions
 from bicycle_sim.errors import BicycleSimError
 
 #: The longest [s] the main loop waits between looks at the stop conditions (a signal is
-#: handled, and a ``finished`` set from another thread noticed, within about this long).
+#: handled within about this long; a ``finished`` future wakes it at once).
 POLL = 0.2
 
 
@@ -85,11 +85,15 @@ def spin(node, stop, poll=POLL):
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
     wake = node.create_timer(poll, lambda: None)
+    # The stepping thread finishing (the end of ``duration``) wakes the wait at once.
+    finished = node.create_guard_condition(lambda: None)
+    node.finished.add_done_callback(lambda future: finished.trigger())
     try:
         while not stop.is_set() and not node.finished.done() and node.context.ok():
             executor.spin_once()
     finally:
         node.destroy_timer(wake)
+        node.destroy_guard_condition(finished)
         executor.remove_node(node)
         executor.shutdown(timeout_sec=0.0)
 
