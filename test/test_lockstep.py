@@ -7,8 +7,10 @@ two processes' timing), equal to the in-process closed loop (a Simulator and the
 controller, ``simulate_closed_loop`` with a 10 ms period) to 1e-12.
 """
 
+import re
 import subprocess
 import sys
+import time
 
 from conftest import NodeProcess, ros_environment, RosContext, wait_until
 import numpy as np
@@ -26,8 +28,9 @@ DURATION = 5.0
 _runs = iter(range(1000))
 
 
-def _lockstep_run(directory):
-    """One recorded lockstep run of node + controller; returns the recording's path."""
+def _lockstep_run(directory, sensors=False):
+    """One recorded lockstep run of node + controller (on the simulated sensors with
+    ``sensors``); returns (the recording's path, the node's log)."""
     from sensor_msgs.msg import JointState
     from std_srvs.srv import SetBool
     ns = f'/lockstep_{next(_runs)}'
@@ -35,11 +38,13 @@ def _lockstep_run(directory):
     node = NodeProcess(directory / f'{ns[1:]}.log', ('lockstep', 'true'),
                        ('real_time_factor', 0.0), ('start_paused', 'true'),
                        ('initial_speed', SPEED), ('duration', DURATION), ('record', path),
+                       *((('sensors', True), ('lockstep_timeout', 0.3)) if sensors else ()),
                        ros_args=('-r', f'__ns:={ns}'))
     log = open(directory / f'{ns[1:]}_controller.log', 'wb')
     controller = subprocess.Popen(
         [sys.executable, '-m', 'bicycle_sim.ros.controller_node', '--ros-args', '-r',
-         f'__ns:={ns}', '-p', f'target_speed:={SPEED!r}'],
+         f'__ns:={ns}', '-p', f'target_speed:={SPEED!r}',
+         *(('-p', 'input:=sensors') if sensors else ())],
         env=ros_environment(), stdout=log, stderr=subprocess.STDOUT)
     probe = RosContext('lockstep_probe')
     try:
@@ -48,8 +53,13 @@ def _lockstep_run(directory):
             JointState, f'{ns}/joint_command',
             lambda m: any(m.effort) and answers.append(tuple(m.effort)), 10)
         pause = probe.node.create_client(SetBool, f'{ns}/pause')
-        wait_until(lambda: len(answers) > 5 and pause.service_is_ready(), 60.0,
-                   'the controller answering the paused simulator')
+        # The state controller answers the frozen states; the sensor one has no reading yet:
+        # its publisher is there, then the node's graph has it too.
+        wait_until(lambda: pause.service_is_ready() and (
+            probe.node.count_publishers(f'{ns}/joint_command') > 0 if sensors
+            else len(answers) > 5), 60.0, 'the controller answering the paused simulator')
+        if sensors:
+            time.sleep(1.0)
         future = pause.call_async(SetBool.Request(data=False))
         wait_until(future.done, 10.0, 'the pause service')
         assert future.result().success
@@ -61,14 +71,15 @@ def _lockstep_run(directory):
         controller.terminate()
         controller.wait(10.0)
         log.close()
-    assert 'lockstep' in node.log() and 'lockstep: no answer' not in node.log(), node.log()
-    return path
+    text = node.log()
+    assert 'lockstep' in text and ('lockstep: no answer' not in text or sensors), text
+    return path, text
 
 
 @pytest.fixture(scope='module')
 def runs(tmp_path_factory):
     directory = tmp_path_factory.mktemp('lockstep')
-    return [load_run(_lockstep_run(directory)) for _ in range(2)]
+    return [load_run(_lockstep_run(directory)[0]) for _ in range(2)]
 
 
 def _resumed(run):
@@ -115,3 +126,15 @@ def test_lockstep_needs_real_time_factor_zero(tmp_path):
     assert code == 1
     assert 'lockstep needs real_time_factor 0.0' in node.log()
     assert 'Traceback' not in node.log()
+
+
+def test_lockstep_with_the_controller_on_the_sensors(tmp_path):
+    """The sensor-fed controller answers each encoder reading, stamped with its stamp: every
+    period is answered but the first, which has no reading yet (one timeout), and the
+    bicycle rides."""
+    path, text = _lockstep_run(tmp_path, sensors=True)
+    statistics = dict(re.findall(r'(lockstep_\w+)=(\d+)', text))
+    assert statistics['lockstep_timeouts'] == '1', text
+    assert int(statistics['lockstep_answered']) == DURATION * 100 - 1, text
+    run = load_run(path)
+    assert not run.fallen and np.max(np.abs(run.q[:, ROLL])) < 0.1
