@@ -93,6 +93,22 @@ def wait_until(predicate, timeout=10.0, what='condition', interval=0.01):
         time.sleep(interval)
 
 
+def call_idempotent(client, request, timeout=10.0, attempts=2):
+    """The response of a service whose second call does no harm (pause, reset), asked again
+    when no answer comes within ``timeout / attempts`` s: Fast DDS drops a response when the
+    client's response reader is not matched yet within 100 ms ("failed to send response
+    (timeout)", ros2/ros2#1253).  The client's node must be spinning in another thread."""
+    for _ in range(attempts):
+        future = client.call_async(request)
+        deadline = time.monotonic() + timeout / attempts
+        while not future.done() and time.monotonic() < deadline:
+            time.sleep(0.01)
+        if future.done():
+            return future.result()
+    raise AssertionError(f'service {client.srv_name} did not answer {attempts} calls in '
+                         f'{timeout:g} s')
+
+
 def stamp(msg):
     """Header stamp [s] of a message (a MarkerArray: of its first marker; a Clock: clock)."""
     if hasattr(msg, 'markers'):
@@ -301,13 +317,13 @@ class Probe(RosContext):
     def pause(self, on):
         import re
         from std_srvs.srv import SetBool
-        res = self.result(self.pause_client.call_async(SetBool.Request(data=on)))
+        res = call_idempotent(self.pause_client, SetBool.Request(data=on))
         assert res.success, res.message
         return float(re.search(r'clock ([0-9.]+) s', res.message).group(1))
 
     def reset(self):
         from std_srvs.srv import Trigger
-        res = self.result(self.reset_client.call_async(Trigger.Request()))
+        res = call_idempotent(self.reset_client, Trigger.Request())
         assert res.success, res.message
         return res
 

@@ -20,7 +20,7 @@ import sys
 import threading
 import time
 
-from conftest import ros_environment
+from conftest import call_idempotent, ros_environment
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
@@ -83,20 +83,10 @@ class Recorder:
             self.command_stamps.append(msg.header.stamp.sec * 1_000_000_000
                                        + msg.header.stamp.nanosec)
 
-    def call(self, client, request, timeout=5.0, attempts=3):
-        """Call a service (pause, reset: asking twice does no harm), asking again when no
-        answer comes: Fast DDS drops a response when the client's response reader is not
-        matched yet within 100 ms ("failed to send response (timeout)", ros2/ros2#1253)."""
+    def call(self, client, request):
         if not client.wait_for_service(timeout_sec=STARTUP_TIMEOUT):
             raise TimeoutError(f'service {client.srv_name} not available')
-        for _ in range(attempts):
-            future = client.call_async(request)
-            deadline = time.monotonic() + timeout
-            while not future.done() and time.monotonic() < deadline:
-                time.sleep(0.01)
-            if future.done():
-                return future.result()
-        raise TimeoutError(f'service {client.srv_name} did not answer {attempts} calls')
+        return call_idempotent(client, request)
 
     def wait_for(self, predicate, timeout, what):
         deadline = time.monotonic() + timeout

@@ -12,7 +12,7 @@ import subprocess
 import sys
 import time
 
-from conftest import NodeProcess, ros_environment, RosContext, wait_until
+from conftest import call_idempotent, NodeProcess, ros_environment, RosContext, wait_until
 import numpy as np
 import pytest
 
@@ -60,9 +60,7 @@ def _lockstep_run(directory, sensors=False):
             else len(answers) > 5), 60.0, 'the controller answering the paused simulator')
         if sensors:
             time.sleep(1.0)
-        future = pause.call_async(SetBool.Request(data=False))
-        wait_until(future.done, 10.0, 'the pause service')
-        assert future.result().success
+        assert call_idempotent(pause, SetBool.Request(data=False)).success
         code = node.proc.wait(120.0)
         assert code == 0, node.log()
     finally:

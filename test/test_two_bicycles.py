@@ -7,7 +7,7 @@ bicycle only, and each tree's ``odom -> base_link`` equals its own ``pose`` exac
 
 import time
 
-from conftest import NodeProcess, RosContext, stamp, wait_until
+from conftest import call_idempotent, NodeProcess, RosContext, stamp, wait_until
 import pytest
 
 pytest.importorskip('tf2_msgs.msg', reason='tf2_msgs is not installed (make setup builds it)')
@@ -44,9 +44,7 @@ class Listener(RosContext):
 
     def call_pause(self, ns, on):
         from std_srvs.srv import SetBool
-        future = self.pause[ns].call_async(SetBool.Request(data=on))
-        wait_until(future.done, 10.0, f'{ns}/pause')
-        assert future.result().success
+        assert call_idempotent(self.pause[ns], SetBool.Request(data=on)).success
 
 
 @pytest.fixture(scope='module')
