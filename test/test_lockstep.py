@@ -10,7 +10,6 @@ controller, ``simulate_closed_loop`` with a 10 ms period) to 1e-12.
 import re
 import subprocess
 import sys
-import time
 
 from conftest import call_idempotent, NodeProcess, ros_environment, RosContext, wait_until
 import numpy as np
@@ -31,6 +30,7 @@ _runs = iter(range(1000))
 def _lockstep_run(directory, sensors=False):
     """One recorded lockstep run of node + controller (on the simulated sensors with
     ``sensors``); returns (the recording's path, the node's log)."""
+    from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import JointState
     from std_srvs.srv import SetBool
     ns = f'/lockstep_{next(_runs)}'
@@ -48,18 +48,21 @@ def _lockstep_run(directory, sensors=False):
         env=ros_environment(), stdout=log, stderr=subprocess.STDOUT)
     probe = RosContext('lockstep_probe')
     try:
-        answers = []
+        answers, waited = [], []   # waited: whom the node's lockstep waits for (diagnostics)
         probe.node.create_subscription(
             JointState, f'{ns}/joint_command',
             lambda m: any(m.effort) and answers.append(tuple(m.effort)), 10)
+        probe.node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: waited.extend(
+            kv.value for status in m.status if status.hardware_id == f'{ns}/bicycle_sim'
+            for kv in status.values if kv.key == 'lockstep_publishers'), 10)
         pause = probe.node.create_client(SetBool, f'{ns}/pause')
-        # The state controller answers the frozen states; the sensor one has no reading yet:
-        # its publisher is there, then the node's graph has it too.
-        wait_until(lambda: pause.service_is_ready() and (
-            probe.node.count_publishers(f'{ns}/joint_command') > 0 if sensors
-            else len(answers) > 5), 60.0, 'the controller answering the paused simulator')
-        if sensors:
-            time.sleep(1.0)
+        # Resume once the node itself knows the controller's publisher (its graph, not the
+        # probe's: DDS discovery reaches the two at different times; lockstep waits only for
+        # the publishers it knows) and the state controller answers the frozen states (the
+        # sensor one has no reading to answer yet).
+        wait_until(lambda: pause.service_is_ready() and 'joint_command=1' in waited
+                   and (sensors or len(answers) > 5), 60.0,
+                   'the paused node knowing the controller')
         assert call_idempotent(pause, SetBool.Request(data=False)).success
         code = node.proc.wait(120.0)
         assert code == 0, node.log()

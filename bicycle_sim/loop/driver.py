@@ -81,6 +81,8 @@ class Lockstep:
         self.stale = 0
         #: The topics that did not answer at the last timeout.
         self.missing = ()
+        #: {command topic: publishers} at the last publication: the answers it waited for.
+        self.publishers = {}
 
     def sent(self, stamp_ns):
         """A message stamped ``stamp_ns`` that a controller may answer is about to go out."""
@@ -91,6 +93,7 @@ class Lockstep:
         """The state stamped ``stamp_ns`` is about to be published: wait for its answers."""
         sources = self._sources()
         with self._cond:
+            self.publishers = dict(sources)
             self._stamps.add(int(stamp_ns))
             waiting = {}
             for name, count in sources.items():
@@ -209,6 +212,9 @@ class Driver:
             values['lockstep_answered'] = self.lockstep.answered
             values['lockstep_timeouts'] = self.lockstep.timeouts
             values['lockstep_stale'] = self.lockstep.stale
+            values['lockstep_publishers'] = ','.join(
+                f'{name}={count}' for name, count in sorted(self.lockstep.publishers.items())
+                if count) or 'none'
         return values
 
     def submit(self, apply):
