@@ -94,8 +94,10 @@ int bs_solve_pitch(const double *p, double *q)
     return solve_pitch_trig(p, q, tq);
 }
 
-/* LU factorisation with partial pivoting of the n x n row-major matrix a (in place).  Always
- * inlined (like lu_solve), so that the callers' constant sizes (5, 3) unroll the loops. */
+/* LU factorisation with partial pivoting of the n x n row-major matrix a (in place; its
+ * diagonal receives the reciprocals of the pivots, so that the solves multiply instead of
+ * dividing).  Always inlined (like lu_solve), so that the callers' constant sizes (5, 3)
+ * unroll the loops. */
 static inline __attribute__((always_inline)) int lu_factor(double *a, int n, int *piv)
 {
     for (int k = 0; k < n; ++k) {
@@ -115,8 +117,9 @@ static inline __attribute__((always_inline)) int lu_factor(double *a, int n, int
                 a[k * n + j] = a[m * n + j];
                 a[m * n + j] = t;
             }
+        const double inv = a[k * n + k] = 1.0 / a[k * n + k];
         for (int i = k + 1; i < n; ++i) {
-            double f = a[i * n + k] /= a[k * n + k];
+            double f = a[i * n + k] *= inv;
             for (int j = k + 1; j < n; ++j)
                 a[i * n + j] -= f * a[k * n + j];
         }
@@ -124,23 +127,37 @@ static inline __attribute__((always_inline)) int lu_factor(double *a, int n, int
     return 0;
 }
 
+/* Solve a x = b for the m right-hand sides in the columns of the n x m row-major x (b in,
+ * x out), a and piv from lu_factor.  The columns are independent chains of operations: one
+ * pass over all of them keeps the processor busy while each waits for its last result. */
+static inline __attribute__((always_inline)) void lu_solve_m(const double *a, int n,
+                                                              const int *piv, double *x,
+                                                              int m)
+{
+    /* The row swaps were applied to whole rows of a: permute x first, then substitute. */
+    for (int k = 0; k < n; ++k)
+        for (int c = 0; c < m; ++c) {
+            double t = x[piv[k] * m + c];
+            x[piv[k] * m + c] = x[k * m + c];
+            x[k * m + c] = t;
+        }
+    for (int k = 0; k < n; ++k)
+        for (int i = k + 1; i < n; ++i)
+            for (int c = 0; c < m; ++c)
+                x[i * m + c] -= a[i * n + k] * x[k * m + c];
+    for (int k = n - 1; k >= 0; --k)
+        for (int c = 0; c < m; ++c) {
+            double s = x[k * m + c];
+            for (int j = k + 1; j < n; ++j)
+                s -= a[k * n + j] * x[j * m + c];
+            x[k * m + c] = s * a[k * n + k];
+        }
+}
+
 static inline __attribute__((always_inline)) void lu_solve(const double *a, int n,
                                                             const int *piv, double *x)
 {
-    /* The row swaps were applied to whole rows of a: permute x first, then substitute. */
-    for (int k = 0; k < n; ++k) {
-        double t = x[piv[k]];
-        x[piv[k]] = x[k];
-        x[k] = t;
-    }
-    for (int k = 0; k < n; ++k)
-        for (int i = k + 1; i < n; ++i)
-            x[i] -= a[i * n + k] * x[k];
-    for (int k = n - 1; k >= 0; --k) {
-        for (int j = k + 1; j < n; ++j)
-            x[k] -= a[k * n + j] * x[j];
-        x[k] /= a[k * n + k];
-    }
+    lu_solve_m(a, n, piv, x, 1);
 }
 
 typedef struct {
@@ -167,14 +184,10 @@ static int full_state(const double *p, const double *y, double *q, double *u,
             cs->Ad[i * ND + j] = A[i * NQ + DEP[j]];
     if (lu_factor(cs->Ad, ND, cs->piv))
         return 2;
-    for (int k = 0; k < NI; ++k) {
-        double col[ND];
-        for (int i = 0; i < ND; ++i)
-            col[i] = -A[i * NQ + IND[k]];
-        lu_solve(cs->Ad, ND, cs->piv, col);
-        for (int i = 0; i < ND; ++i)
-            cs->Bm[i * NI + k] = col[i];
-    }
+    for (int i = 0; i < ND; ++i) /* Ad Bm = -A[:, IND] */
+        for (int k = 0; k < NI; ++k)
+            cs->Bm[i * NI + k] = -A[i * NQ + IND[k]];
+    lu_solve_m(cs->Ad, ND, cs->piv, cs->Bm, NI);
     for (int k = 0; k < NI; ++k)
         u[IND[k]] = y[7 + k];
     for (int i = 0; i < ND; ++i) {
