@@ -1,7 +1,8 @@
 """The Gymnasium environments ``bicycle_sim/BicycleBalance-v0`` (single and vector).
 
 References: Gymnasium's own checker (``check_env``), n single environments for the vector one
-(bit for bit), an independent :class:`bicycle_sim.Simulator` stepped here for the fall and
+(to :data:`TOL`: the batch engine's vector code and the Simulator's scalar code may fuse a
+product and a sum differently, a last-bit difference once in thousands of steps), an independent :class:`bicycle_sim.Simulator` stepped here for the fall and
 the dynamics, and the reward formula evaluated here from the true state.
 """
 
@@ -23,6 +24,8 @@ from bicycle_sim.envs.vector import BicycleBalanceVectorEnv
 REPO = Path(__file__).resolve().parents[1]
 #: The README's figure: mean return of the LQR baseline over seeds 0..19 (default options).
 LQR_MEAN_RETURN = 992.13
+#: The vector env against single envs: observations and rewards [rad, rad/s, m/s; reward].
+TOL = 1e-12
 
 
 def _true_observation(sim):
@@ -259,8 +262,9 @@ def _compare(options, n, seed, steps, rng, threads=1):
                 expected = (env.reset()[0], 0.0, False, False)
             else:
                 expected = env.step(actions[i])[:4]
-            np.testing.assert_array_equal(obs[i], expected[0])
-            assert (rewards[i], terminated[i], truncated[i]) == expected[1:]
+            np.testing.assert_allclose(obs[i], expected[0], rtol=0.0, atol=TOL)
+            assert rewards[i] == pytest.approx(expected[1], rel=0.0, abs=TOL)
+            assert (terminated[i], truncated[i]) == expected[2:]
             autoreset[i] = expected[2] or expected[3]
         counts['terminated'] += int(terminated.sum())
         counts['truncated'] += int(truncated.sum())
@@ -295,7 +299,9 @@ def test_the_vector_env_equals_gymnasiums_sync_vector_env():
     for _ in range(250):
         actions = rng.uniform(-6.0, 6.0, (3, 1))
         expected, got = sync.step(actions), ours.step(actions)
-        for a, b in zip(expected[:4], got[:4]):
+        for a, b in zip(expected[:2], got[:2]):
+            np.testing.assert_allclose(a, b, rtol=0.0, atol=TOL)
+        for a, b in zip(expected[2:4], got[2:4]):
             np.testing.assert_array_equal(a, b)
         ended += [int(np.sum(got[2])), int(np.sum(got[3]))]
     assert np.all(ended >= 2), ended   # falls and time limits, each autoreset

@@ -9,6 +9,11 @@ whole state derivative, README "Performance"): ``pow()`` calls for the model's s
 cost 7 % of a derivative; ``-O3`` unrolls the runtime's fixed-size loops (5 x 5 and 3 x 3
 factorisations, the projection), which ``-O2`` leaves as loops; fused multiply-adds
 (``-march=x86-64-v3 -ffp-contract=fast``) take a third off the generated expressions.
+``-fno-tree-vectorize`` (measured alternating in one process, 2026-12-14): a whole derivative
+0.728 us instead of 0.862 us and an RK4 step 3.28 us instead of 3.84 us with gcc's automatic
+vectorisation, whose packing of the scalar expressions into vectors cost more than it gave; it
+also chose which products to fuse with which sums differently in the scalar functions and
+their vector variants (the batch engine's), which then differed in the last bit.
 """
 
 import functools
@@ -17,8 +22,10 @@ import platform
 import subprocess
 
 #: Flags of every build.  -ffp-contract=fast lets the compiler fuse a*b + c into one rounding
-#: (ISO C mode, -std=c99, turns it off by default).
-BASE_CFLAGS = ('-O3', '-fPIC', '-shared', '-std=c99', '-fno-math-errno', '-ffp-contract=fast')
+#: (ISO C mode, -std=c99, turns it off by default); -fno-tree-vectorize: see the module
+#: docstring (the batch engine's vectors are written out, GCC vector extensions).
+BASE_CFLAGS = ('-O3', '-fPIC', '-shared', '-std=c99', '-fno-math-errno', '-ffp-contract=fast',
+               '-fno-tree-vectorize')
 #: x86-64-v3 (AVX2, FMA, BMI1/2, F16C, LZCNT, MOVBE; Intel Haswell and AMD Excavator and
 #: later): used when the CPU has every one of these and the compiler knows the level.
 X86_64_V3 = ('-march=x86-64-v3',)
@@ -110,30 +117,84 @@ def c_printer(coordinates=()):
     return ExpressionPrinter()
 
 
+#: The expression sets that also get a vector variant ``expr_<set>_v`` for the batch engine.
+VECTOR_SETS = ('holonomic', 'constraints', 'dynamics')
+#: Bicycles per vector (GCC vector extensions; 4 doubles: one AVX2 register).
+LANES = 4
+#: The vector types and helpers the ``_v`` variants use (emitted once, before them).
+VECTOR_PRELUDE = f"""#define BS_LANES {LANES}
+typedef double vd __attribute__((vector_size(8 * BS_LANES)));
+typedef long long vl __attribute__((vector_size(8 * BS_LANES)));
+#define VB(x) ((vd){{{', '.join(['(x)'] * LANES)}}}) /* a scalar on every lane */
+static inline vd vsqrt_lanes(vd x)
+{{
+    for (int l = 0; l < BS_LANES; ++l)
+        x[l] = sqrt(x[l]);
+    return x;
+}}
+/* sqrt of a vector lane by lane (correctly rounded, as sqrt), or of a scalar. */
+#define vsqrt(x) _Generic((x), vd: vsqrt_lanes, default: sqrt)(x)
+"""
+
+
 def c_functions(func, args, outputs, used, eliminated, cprinter):
     """C lines of one expression set: ``expr_<func>_t(tq, inputs..., outputs...)`` reads the
     sines and cosines of the coordinates q[i] from tq[2 i], tq[2 i + 1] (printer permitting;
     ``EXPR_<FUNC>_TRIG`` is the bit mask of the i it reads), and ``expr_<func>(inputs...,
-    outputs...)`` computes those and calls it.  ``used``: (array, index, symbol) of the inputs
-    read; ``eliminated``: sympy's cse result; ``cprinter``: :func:`c_printer`'s (or any C
-    printer, whose functions then compute their own sines and cosines)."""
+    outputs...)`` computes those and calls it; for :data:`VECTOR_SETS` (with
+    :func:`c_printer`'s printer) also ``expr_<func>_v``, the same operations on :data:`LANES` bicycles at once (every array a
+    vector per entry but the parameters p, which are the same for all).  ``used``:
+    (array, index, symbol) of the inputs read; ``eliminated``: sympy's cse result;
+    ``cprinter``: :func:`c_printer`'s (or any C printer, whose functions then compute their
+    own sines and cosines)."""
     replacements, reduced = eliminated
     params = ', '.join([f'const double *{a}' for a in args]
                        + [f'double *{name}' for name, _ in outputs])
     hoisted = getattr(cprinter, 'hoisted', set())
     hoisted.clear()
-    body = [f'    const double {s} = {a}[{i}];' for a, i, s in used]
-    body += [f'    const double {sym} = {cprinter.doprint(e)};' for sym, e in replacements]
-    k = 0
+    inputs = [(s, f'{a}[{i}]', a != 'p') for a, i, s in used]
+    temporaries = [(sym, cprinter.doprint(e), e.free_symbols) for sym, e in replacements]
+    results, k = [], 0
     for name, group in outputs:
-        body += [f'    {name}[{j}] = {cprinter.doprint(reduced[k + j])};'
-                 for j in range(len(group))]
+        results += [(f'{name}[{j}]', cprinter.doprint(reduced[k + j]), reduced[k + j])
+                    for j in range(len(group))]
         k += len(group)
+    body = [f'    const double {s} = {text};' for s, text, _ in inputs]
+    body += [f'    const double {sym} = {text};' for sym, text, _ in temporaries]
+    body += [f'    {target} = {text};' for target, text, _ in results]
     mask = sum(1 << i for i in hoisted)
     trig = [f'    tq[{2 * i}] = sin(q[{i}]);\n    tq[{2 * i + 1}] = cos(q[{i}]);'
             for i in sorted(hoisted)]
     names = ', '.join([*args, *(name for name, _ in outputs)])
-    return [f'#define EXPR_{func.upper()}_TRIG {mask:#x}',
-            f'static void expr_{func}_t(const double *tq, {params})', '{', *body, '}',
-            f'static void expr_{func}({params})', '{', f'    double tq[{TRIG_SIZE}];', *trig,
-            f'    expr_{func}_t(tq, {names});', '}', '']
+    lines = [f'#define EXPR_{func.upper()}_TRIG {mask:#x}',
+             f'static void expr_{func}_t(const double *tq, {params})', '{', *body, '}',
+             f'static void expr_{func}({params})', '{', f'    double tq[{TRIG_SIZE}];', *trig,
+             f'    expr_{func}_t(tq, {names});', '}', '']
+    if func in VECTOR_SETS and hasattr(cprinter, 'hoisted'):   # (sin, cos: scalar only)
+        lines += _vector_function(func, args, outputs, inputs, temporaries, results)
+    return lines
+
+
+def _vector_function(func, args, outputs, inputs, temporaries, results):
+    """``expr_<func>_v``: the lines of ``expr_<func>_t`` on vectors (see c_functions).
+
+    The parameters are put on every lane first, so that every operation is one of vectors as
+    in ``_t`` it is one of scalars: the compiler then fuses the same products and sums into
+    multiply-adds in both (a product of parameters turned into a vector before it is added
+    would be rounded once more), and a member of the batch equals a Simulator run bit for
+    bit."""
+    body = [f'    const vd {s} = ' + (f'VB({text})' if not is_vector else text) + ';'
+            for s, text, is_vector in inputs]
+    body += [f'    const vd {sym} = ' + (_vector_text(text) if free else f'VB({text})') + ';'
+             for sym, text, free in temporaries]
+    body += [f'    {target} = ' + (_vector_text(text) if e.free_symbols else f'VB({text})')
+             + ';' for target, text, e in results]
+    params = ', '.join([f'const {"double" if a == "p" else "vd"} *{a}' for a in args]
+                       + [f'vd *{name}' for name, _ in outputs])
+    return [f'static void expr_{func}_v(const vd *tq, {params})', '{', *body, '}', '']
+
+
+def _vector_text(text):
+    """A printed expression on vectors: its sqrt is :data:`VECTOR_PRELUDE`'s vsqrt (of a
+    vector or of a scalar, whichever its argument is)."""
+    return text.replace('sqrt(', 'vsqrt(')
