@@ -2,8 +2,9 @@
 
 References: Gymnasium's own checker (``check_env``), n single environments for the vector one
 (to :data:`TOL`: the batch engine's vector code and the Simulator's scalar code may fuse a
-product and a sum differently, a last-bit difference once in thousands of steps), an independent :class:`bicycle_sim.Simulator` stepped here for the fall and
-the dynamics, and the reward formula evaluated here from the true state.
+product and a sum differently, a last-bit difference once in thousands of steps), an
+independent :class:`bicycle_sim.Simulator` stepped here for the fall and the dynamics, and
+the reward formula evaluated here from the true state.
 """
 
 import ast

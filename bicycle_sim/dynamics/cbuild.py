@@ -142,8 +142,9 @@ def c_functions(func, args, outputs, used, eliminated, cprinter):
     sines and cosines of the coordinates q[i] from tq[2 i], tq[2 i + 1] (printer permitting;
     ``EXPR_<FUNC>_TRIG`` is the bit mask of the i it reads), and ``expr_<func>(inputs...,
     outputs...)`` computes those and calls it; for :data:`VECTOR_SETS` (with
-    :func:`c_printer`'s printer) also ``expr_<func>_v``, the same operations on :data:`LANES` bicycles at once (every array a
-    vector per entry but the parameters p, which are the same for all).  ``used``:
+    :func:`c_printer`'s printer) also ``expr_<func>_v``, the same operations on
+    :data:`LANES` bicycles at once (every array a vector per entry but the parameters p,
+    which are the same for all).  ``used``:
     (array, index, symbol) of the inputs read; ``eliminated``: sympy's cse result;
     ``cprinter``: :func:`c_printer`'s (or any C printer, whose functions then compute their
     own sines and cosines)."""
