@@ -4,7 +4,9 @@
 :class:`bicycle_sim.BatchSimulator` call per control period (``threads`` > 1 splits it over
 threads).  Member i is the single :class:`~bicycle_sim.envs.balance.BicycleBalanceEnv` with
 the same options reset with the i-th seed: the same draws from its own generator, the same
-steps, observations and rewards, bit for bit.
+steps, observations and rewards (to rounding: the batch engine's vector code may fuse a
+product and a sum differently from the Simulator's, a last-bit difference once in thousands of
+steps; tested to 1e-12).
 
 Autoreset: Gymnasium's default, next step (``metadata['autoreset_mode']`` is
 ``AutoresetMode.NEXT_STEP``): the ``step()`` after the one in which a member terminated or was
