@@ -363,7 +363,7 @@ static int dp_accepted_step(const double *p, const double *T, const double *y, d
  * y, q5 and st[0] always hold the last accepted state.  Returns 0 when span is reached,
  * DP_MORE (-1) after max_steps steps, else an error code.
  */
-int bs_adaptive(const double *p, double *y, double *q5, const double *T, double span,
+BS_API int bs_adaptive(const double *p, double *y, double *q5, const double *T, double span,
                 double t_abs, double rtol, double atol, long max_steps, const double *t_out,
                 long n_out, double *q_out, double *u_out, double *st)
 {

@@ -336,7 +336,7 @@ static void step_lanes(const double *p, vd *y, vd *q5, const vd *T, double dt, l
  * stops there (error[i] its code).  q, u receive the consistent state at the last good one
  * (unchanged if it cannot be evaluated).  Return the number of members that stopped.
  */
-long bs_batch_step(const double *p, long first, long last, double *y, double *q5,
+BS_BATCH_API long bs_batch_step(const double *p, long first, long last, double *y, double *q5,
                    const double *T, double dt, long n, double fall_angle, double steer_limit,
                    long long *steps, int *error, unsigned char *fallen, double *q, double *u)
 {
@@ -373,10 +373,8 @@ long bs_batch_step(const double *p, long first, long last, double *y, double *q5
             error[m] = e[l] > 0 ? e[l] : 0;
             stopped += e[l] != 0;
             /* Consistent coordinates and speeds at the last good state. */
-            double qc[NQ] = {0}, uc[NQ];
-            constraint_solution cs;
-            qc[4] = q5[m];
-            if (!full_state(p, y + NY * m, qc, uc, &cs)) {
+            double qc[NQ], uc[NQ];
+            if (!bs_consistent(p, y + NY * m, q5[m], qc, uc)) {
                 memcpy(q + NQ * m, qc, sizeof qc);
                 memcpy(u + NQ * m, uc, sizeof uc);
             }

@@ -21,6 +21,8 @@ import pathlib
 import platform
 import subprocess
 
+from bicycle_sim.errors import BuildError
+
 #: Flags of every build.  -ffp-contract=fast lets the compiler fuse a*b + c into one rounding
 #: (ISO C mode, -std=c99, turns it off by default); -fno-tree-vectorize: see the module
 #: docstring (the batch engine's vectors are written out, GCC vector extensions).
@@ -74,6 +76,32 @@ def compile_flags(compiler, machine=None, cpu=None):
     if _V3_CPU_FLAGS <= set(cpu) and _accepts(compiler, X86_64_V3):
         return BASE_CFLAGS + X86_64_V3
     return BASE_CFLAGS
+
+
+def compile_library(compiler, source, output):
+    """Compile the library ``output`` from ``source`` (model.c) with :func:`compile_flags`,
+    as two units at once (runtime.c's BS_UNIT: the scalar code, and the batch engine's vector
+    code), then link; BuildError with the compiler's message if that fails."""
+    flags = compile_flags(compiler)
+    objects = [output.with_name(f'{output.stem}-{unit}.o') for unit in (1, 2)]
+    commands = [[compiler, *flags, f'-DBS_UNIT={unit}', '-c', '-o', str(obj), str(source)]
+                for unit, obj in zip((1, 2), objects)]
+    link = [compiler, *flags, '-o', str(output), *map(str, objects), '-lm']
+
+    def check(cmd, code, err):
+        if code != 0:
+            raise BuildError(f'compiling {source} failed ({" ".join(cmd)}):\n{err}')
+    try:
+        procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                  text=True) for cmd in commands]
+        errors = [proc.communicate()[1] for proc in procs]   # both finish first
+        for cmd, proc, err in zip(commands, procs, errors):
+            check(cmd, proc.returncode, err)
+        proc = subprocess.run(link, capture_output=True, text=True)
+        check(link, proc.returncode, proc.stderr)
+    finally:
+        for obj in objects:   # not part of the cache unit
+            obj.unlink(missing_ok=True)
 
 
 def c_printer(coordinates=()):

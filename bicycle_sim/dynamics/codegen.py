@@ -414,11 +414,7 @@ def _build_library(directory, compiler, lib_name, verbose):
     parts += [path.read_bytes() for path in RUNTIME_SOURCES]
     source.write_bytes(b'\n'.join(parts))
     start = time.perf_counter()
-    flags = cbuild.compile_flags(compiler)
-    cmd = [compiler, *flags, '-o', str(directory / lib_name), str(source), '-lm']
-    proc = subprocess.run(cmd, capture_output=True, text=True)
-    if proc.returncode != 0:
-        raise BuildError(f'compiling {source} failed ({" ".join(cmd)}):\n{proc.stderr}')
+    cbuild.compile_library(compiler, source, directory / lib_name)
     if verbose:
         print(f'compiled {lib_name} in {time.perf_counter() - start:.1f} s', file=sys.stderr)
 

@@ -18,6 +18,21 @@
  */
 #include <string.h>
 
+/* codegen compiles the library as two units at once: BS_UNIT 1 defines the exported functions
+ * of runtime.c, adaptive.c and sensors.c (BS_API), BS_UNIT 2 those of batch.c (BS_BATCH_API);
+ * in the other unit they are static and, unused there, not compiled.  Without BS_UNIT one
+ * unit defines them all. */
+#if defined(BS_UNIT) && BS_UNIT == 2
+#define BS_API static __attribute__((unused))
+#else
+#define BS_API
+#endif
+#if defined(BS_UNIT) && BS_UNIT == 1
+#define BS_BATCH_API static __attribute__((unused))
+#else
+#define BS_BATCH_API
+#endif
+
 #define NQ 8
 #define NY 10
 #define NI 3
@@ -87,7 +102,7 @@ static void set_hot_trig(double *tq, const double *q)
     set_trig(tq, q, 6);
 }
 
-int bs_solve_pitch(const double *p, double *q)
+BS_API int bs_solve_pitch(const double *p, double *q)
 {
     double tq[2 * NQ];
     set_hot_trig(tq, q);
@@ -315,7 +330,7 @@ static int accuracy_lost(const double *k4, const double *k5, const double *yt, d
 }
 
 /* Consistent q[8], u[8] (and, if ud is not NULL, u'[8]) at y; q[4] in: pitch warm start. */
-int bs_evaluate(const double *p, const double *y, const double *T, double *q, double *u,
+BS_API int bs_evaluate(const double *p, const double *y, const double *T, double *q, double *u,
                 double *ud)
 {
     constraint_solution cs;
@@ -325,6 +340,22 @@ int bs_evaluate(const double *p, const double *y, const double *T, double *q, do
     return accelerations(p, q, u, T, &cs, ud);
 }
 
+/* Consistent q[8], u[8] at y, pitch warm-started from q5: the end of bs_step and of the
+ * batch engine's calls.  One function of unit 1, never inlined, so that both use the same
+ * machine code (inlined elsewhere, the compiler may fuse other products and sums). */
+#if defined(BS_UNIT) && BS_UNIT == 2
+int bs_consistent(const double *p, const double *y, double q5, double *q, double *u);
+#else
+__attribute__((noinline)) int bs_consistent(const double *p, const double *y, double q5,
+                                            double *q, double *u)
+{
+    constraint_solution cs;
+    memset(q, 0, NQ * sizeof *q);
+    q[4] = q5;
+    return full_state(p, y, q, u, &cs);
+}
+#endif
+
 /*
  * n classic fourth-order Runge-Kutta steps of size dt with constant torques T; then q_out,
  * u_out receive the consistent coordinates and speeds.  On failure y and *q5 keep the last
@@ -332,7 +363,7 @@ int bs_evaluate(const double *p, const double *y, const double *T, double *q, do
  * the next step's k1 and gives the accuracy check near the steer singularity (code 5: the
  * step is not taken).
  */
-int bs_step(const double *p, double *y, double *q5, const double *T, double dt, long n,
+BS_API int bs_step(const double *p, double *y, double *q5, const double *T, double dt, long n,
             long *done, double *q_out, double *u_out)
 {
     double q[NQ] = {0};
@@ -378,20 +409,17 @@ int bs_step(const double *p, double *y, double *q5, const double *T, double dt, 
             return err;
         memcpy(k1, k5, sizeof k5);
     }
-    /* Consistent coordinates and speeds at the final state. */
-    constraint_solution cs;
-    q_out[4] = *q5;
-    return full_state(p, y, q_out, u_out, &cs);
+    return bs_consistent(p, y, *q5, q_out, u_out);
 }
 
-double bs_energy(const double *p, const double *q, const double *u)
+BS_API double bs_energy(const double *p, const double *q, const double *u)
 {
     double e;
     expr_energy(p, q, u, &e);
     return e;
 }
 
-void bs_constraints(const double *p, const double *q, const double *u, double *res)
+BS_API void bs_constraints(const double *p, const double *q, const double *u, double *res)
 {
     /* res[0]: holonomic [m]; res[1..5]: A u [m/s]. */
     double h[2], A[ND * NQ];
@@ -406,7 +434,7 @@ void bs_constraints(const double *p, const double *q, const double *u, double *r
     }
 }
 
-void bs_geometry(const double *p, const double *q, double *P, double *R)
+BS_API void bs_geometry(const double *p, const double *q, double *P, double *R)
 {
     expr_geometry(p, q, P, R);
 }
@@ -419,7 +447,7 @@ void bs_geometry(const double *p, const double *q, double *P, double *R)
 /* Outputs of bs_repeat live at file scope so that the compiler cannot drop the work. */
 static double bench_out[NQ * NQ + NQ + ND + ND * NQ + 2 + NY];
 
-int bs_repeat(int what, const double *p, const double *y, const double *T, long n)
+BS_API int bs_repeat(int what, const double *p, const double *y, const double *T, long n)
 {
     double q[NQ] = {0}, u[NQ] = {0}, yv[NY];
     double *M = bench_out, *F = M + NQ * NQ, *b = F + NQ, *A = b + ND, *h = A + ND * NQ;

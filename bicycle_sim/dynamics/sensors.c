@@ -7,7 +7,7 @@
  * acceleration in N minus gravity) of the point do + s1 c1 + s2 c2 + s3 c3, both in rear
  * frame (C) components.  q[4] is the Newton start of the pitch.  Return codes as bs_evaluate.
  */
-int bs_imu(const double *p, const double *q, const double *u, const double *T,
+BS_API int bs_imu(const double *p, const double *q, const double *u, const double *T,
            const double *s, double *ud, double *out)
 {
     double y[NY], qc[NQ] = {0}, uc[NQ];
