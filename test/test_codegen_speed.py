@@ -74,6 +74,28 @@ def test_compile_flags_need_the_cpu_and_the_machine():
 
 
 @needs_compiler
+def test_a_failed_compile_names_the_source_and_leaves_no_objects(tmp_path):
+    source = tmp_path / 'broken.c'
+    source.write_text('int x = ;\n')
+    message = r'(?s)compiling .*broken\.c failed.*error: expected'
+    with pytest.raises(codegen.BuildError, match=message):
+        cbuild.compile_library(codegen.find_compiler(), source, tmp_path / 'broken.so')
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['broken.c']
+
+
+@needs_compiler
+def test_the_two_units_define_each_function_once():
+    """The library links two compilations of model.c (BS_UNIT 1 and 2): every bs_ function is
+    exported by exactly one, and the batch engine's calls reach unit 1's bs_consistent."""
+    lib = Simulator()._backend.library_path
+    out = subprocess.run(['nm', '-D', '--defined-only', str(lib)], capture_output=True,
+                         text=True, check=True).stdout
+    names = [line.split()[-1] for line in out.splitlines() if line.split()[-1].startswith('bs_')]
+    assert len(names) == len(set(names))
+    assert {'bs_step', 'bs_batch_step', 'bs_consistent', 'bs_adaptive', 'bs_imu'} <= set(names)
+
+
+@needs_compiler
 def test_compiled_key_changes_with_the_flags(monkeypatch):
     cc = codegen.find_compiler()
     key = codegen.compiled_key(cc)
