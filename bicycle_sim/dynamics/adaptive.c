@@ -364,8 +364,8 @@ static int dp_accepted_step(const double *p, const double *T, const double *y, d
  * DP_MORE (-1) after max_steps steps, else an error code.
  */
 BS_API int bs_adaptive(const double *p, double *y, double *q5, const double *T, double span,
-                double t_abs, double rtol, double atol, long max_steps, const double *t_out,
-                long n_out, double *q_out, double *u_out, double *st)
+                       double t_abs, double rtol, double atol, long max_steps, const double *t_out,
+                       long n_out, double *q_out, double *u_out, double *st)
 {
     double K[DP_EXT][NY], y_new[NY], q[NQ] = {0};
     double t = st[0], h = st[1];

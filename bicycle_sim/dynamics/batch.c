@@ -336,9 +336,10 @@ static void step_lanes(const double *p, vd *y, vd *q5, const vd *T, double dt, l
  * stops there (error[i] its code).  q, u receive the consistent state at the last good one
  * (unchanged if it cannot be evaluated).  Return the number of members that stopped.
  */
-BS_BATCH_API long bs_batch_step(const double *p, long first, long last, double *y, double *q5,
-                   const double *T, double dt, long n, double fall_angle, double steer_limit,
-                   long long *steps, int *error, unsigned char *fallen, double *q, double *u)
+BS_BATCH_API long bs_batch_step(const double *p, long first, long last, double *y,
+                                double *q5, const double *T, double dt, long n,
+                                double fall_angle, double steer_limit, long long *steps,
+                                int *error, unsigned char *fallen, double *q, double *u)
 {
     long stopped = 0, i = first;
     while (i < last) {

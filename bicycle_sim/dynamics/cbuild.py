@@ -210,7 +210,7 @@ def _vector_function(func, args, outputs, inputs, temporaries, results):
     The parameters are put on every lane first, so that every operation is one of vectors as
     in ``_t`` it is one of scalars: the compiler then fuses the same products and sums into
     multiply-adds in both (a product of parameters turned into a vector before it is added
-    would be rounded once more), and a member of the batch equals a Simulator run bit for
+    would be rounded once more), and a member equals a Simulator run but for a rare last
     bit."""
     body = [f'    const vd {s} = ' + (f'VB({text})' if not is_vector else text) + ';'
             for s, text, is_vector in inputs]

@@ -331,7 +331,7 @@ static int accuracy_lost(const double *k4, const double *k5, const double *yt, d
 
 /* Consistent q[8], u[8] (and, if ud is not NULL, u'[8]) at y; q[4] in: pitch warm start. */
 BS_API int bs_evaluate(const double *p, const double *y, const double *T, double *q, double *u,
-                double *ud)
+                       double *ud)
 {
     constraint_solution cs;
     int err = full_state(p, y, q, u, &cs);
@@ -364,7 +364,7 @@ __attribute__((noinline)) int bs_consistent(const double *p, const double *y, do
  * step is not taken).
  */
 BS_API int bs_step(const double *p, double *y, double *q5, const double *T, double dt, long n,
-            long *done, double *q_out, double *u_out)
+                   long *done, double *q_out, double *u_out)
 {
     double q[NQ] = {0};
     double k1[NY], k2[NY], k3[NY], k4[NY], k5[NY], yt[NY];

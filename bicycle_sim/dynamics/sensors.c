@@ -8,7 +8,7 @@
  * frame (C) components.  q[4] is the Newton start of the pitch.  Return codes as bs_evaluate.
  */
 BS_API int bs_imu(const double *p, const double *q, const double *u, const double *T,
-           const double *s, double *ud, double *out)
+                  const double *s, double *ud, double *out)
 {
     double y[NY], qc[NQ] = {0}, uc[NQ];
     constraint_solution cs;
