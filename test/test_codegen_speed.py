@@ -71,6 +71,12 @@ def test_compile_flags_need_the_cpu_and_the_machine():
     assert cbuild.compile_flags('/nonexistent/cc', 'x86_64', v3) == base
     expected = base + cbuild.X86_64_V3 if cbuild._accepts(cc, cbuild.X86_64_V3) else base
     assert cbuild.compile_flags(cc, 'x86_64', v3) == expected
+    v4 = set(cbuild._V4_CPU_FLAGS)
+    assert cbuild.compile_flags(cc, 'x86_64', v4 - {'avx512vl'}) == expected
+    if cbuild._accepts(cc, cbuild.X86_64_V4):
+        expected = base + cbuild.X86_64_V4
+    assert cbuild.compile_flags(cc, 'x86_64', v4) == expected
+    assert cbuild.compile_flags(cc, 'aarch64', v4) == base
 
 
 @needs_compiler

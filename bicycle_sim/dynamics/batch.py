@@ -1,16 +1,16 @@
 """The batch engine: many bicycles of one parameter set stepped together in C.
 
 :class:`BatchSimulator` holds ``n`` members, each the state of one :class:`Simulator`, in
-(n, ...) arrays.  One C call (``bs_batch_step`` in ``batch.c``) advances every active member,
-four at a time: each lane of a vector is one member, stepped by ``bs_step``'s algorithm with
-the same operations, so a member equals a :class:`Simulator` with the same initial conditions
-and torques to rounding (bit for bit but for a rare last-bit difference where the compiler
-fused a product and a sum differently in the vector code; tested to 1e-12), whichever
-members share its vector, and the fall rule of
-:class:`bicycle_sim.loop.simulation.SimulationLoop` (``|roll| > fall_angle``, else
-``|steer| > steer_limit``) is checked after every step.  ctypes releases the GIL during the call,
-so ``threads`` > 1 splits the members into contiguous slices stepped by that many Python
-threads at once.
+(n, ...) arrays. One C call (``bs_batch_step`` in ``batch.c``) advances every active member, eight
+at a time on a CPU with AVX-512 (x86-64-v4), else four: each lane of a vector is one member,
+stepped by ``bs_step``'s algorithm with the same operations, so a member equals a
+:class:`Simulator` with the same initial conditions and torques to rounding (bit for bit but
+for a rare last-bit difference where the compiler fused a product and a sum differently in the
+vector code; tested to 1e-12), whichever members share its vector, and the fall rule of
+:class:`bicycle_sim.loop.simulation.SimulationLoop` (``|roll| > fall_angle``, else ``|steer| >
+steer_limit``) is checked after every step. ctypes releases the GIL during the call, so
+``threads`` > 1 splits the members into contiguous slices stepped by that many Python threads
+at once.
 
 Without a C compiler (the NumPy backend) the members are stepped one step at a time in Python
 by the NumPy backend: the same results as a NumPy :class:`Simulator`, about 200 times slower.

@@ -33,6 +33,10 @@ BASE_CFLAGS = ('-O3', '-fPIC', '-shared', '-std=c99', '-fno-math-errno', '-ffp-c
 X86_64_V3 = ('-march=x86-64-v3',)
 _V3_CPU_FLAGS = frozenset({'avx', 'avx2', 'bmi1', 'bmi2', 'f16c', 'fma', 'abm', 'movbe',
                            'xsave'})
+#: x86-64-v4 (x86-64-v3 and AVX-512 F, BW, CD, DQ, VL): used instead where the CPU has these
+#: too.  Its 32 vector registers of 8 doubles hold 8 bicycles a vector (:data:`LANES`).
+X86_64_V4 = ('-march=x86-64-v4',)
+_V4_CPU_FLAGS = _V3_CPU_FLAGS | {'avx512f', 'avx512bw', 'avx512cd', 'avx512dq', 'avx512vl'}
 #: The argument of the generated functions' variants that receives the sines and cosines of
 #: the coordinates (runtime.c computes them once per state).
 TRIG_ARRAY = 'tq'
@@ -66,15 +70,17 @@ def _accepts(compiler, flags):
 
 
 def compile_flags(compiler, machine=None, cpu=None):
-    """The flags the library is compiled with: :data:`BASE_CFLAGS`, plus :data:`X86_64_V3`
-    on an x86-64 ``machine`` (default this one) whose ``cpu`` flags (default
-    :func:`cpu_flags`) include all of x86-64-v3 when ``compiler`` accepts it."""
+    """The flags the library is compiled with: :data:`BASE_CFLAGS`, plus on an x86-64
+    ``machine`` (default this one) :data:`X86_64_V4` if its ``cpu`` flags (default
+    :func:`cpu_flags`) include all of x86-64-v4, else :data:`X86_64_V3` if they include all
+    of x86-64-v3, when ``compiler`` accepts the level."""
     machine = platform.machine() if machine is None else machine
     if compiler is None or machine.lower() not in ('x86_64', 'amd64'):
         return BASE_CFLAGS
-    cpu = cpu_flags() if cpu is None else cpu
-    if _V3_CPU_FLAGS <= set(cpu) and _accepts(compiler, X86_64_V3):
-        return BASE_CFLAGS + X86_64_V3
+    cpu = set(cpu_flags() if cpu is None else cpu)
+    for needed, level in ((_V4_CPU_FLAGS, X86_64_V4), (_V3_CPU_FLAGS, X86_64_V3)):
+        if needed <= cpu and _accepts(compiler, level):
+            return BASE_CFLAGS + level
     return BASE_CFLAGS
 
 
@@ -147,13 +153,23 @@ def c_printer(coordinates=()):
 
 #: The expression sets that also get a vector variant ``expr_<set>_v`` for the batch engine.
 VECTOR_SETS = ('holonomic', 'constraints', 'dynamics')
-#: Bicycles per vector (GCC vector extensions; 4 doubles: one AVX2 register).
-LANES = 4
+#: Bicycles per vector (GCC vector extensions), as the compiler's target decides: 8 doubles in
+#: one AVX-512 register (x86-64-v4), else 4 (one AVX2 register, or two SSE2 ones).  Measured
+#: (batch of 64, one core, alternating in one process, 2026-12-14): v3 with 4 lanes 751,000
+#: bicycle-steps/s, v4 with 4 lanes 805,000/s, v4 with 8 lanes 1,150,000-1,210,000/s; 8 lanes
+#: in AVX2 registers ran at half the rate of 4 (twice the registers' worth of live values).
+LANES = {'x86-64-v4': 8, 'other': 4}
+_BROADCAST = {n: ', '.join(['(x)'] * n) for n in LANES.values()}
 #: The vector types and helpers the ``_v`` variants use (emitted once, before them).
-VECTOR_PRELUDE = f"""#define BS_LANES {LANES}
+VECTOR_PRELUDE = f"""#ifdef __AVX512F__
+#define BS_LANES {LANES['x86-64-v4']}
+#define VB(x) ((vd){{{_BROADCAST[LANES['x86-64-v4']]}}}) /* a scalar on every lane */
+#else
+#define BS_LANES {LANES['other']}
+#define VB(x) ((vd){{{_BROADCAST[LANES['other']]}}})
+#endif
 typedef double vd __attribute__((vector_size(8 * BS_LANES)));
 typedef long long vl __attribute__((vector_size(8 * BS_LANES)));
-#define VB(x) ((vd){{{', '.join(['(x)'] * LANES)}}}) /* a scalar on every lane */
 static inline vd vsqrt_lanes(vd x)
 {{
     for (int l = 0; l < BS_LANES; ++l)
