@@ -2,10 +2,11 @@
 
 Tolerance (stated once, used below): a member's q, u equal those of a Simulator with the same
 initial conditions and torques to 1e-12 (absolute, rad, m, rad/s, m/s); the batch does the
-Simulator's operations on vectors of eight (AVX-512) or four members, and the measured difference is 0 here (a
-rare last-bit difference elsewhere: the compiler may fuse a product and a sum differently in
-the vector code).  steps and fallen/diverged are compared exactly; threads=2 is compared with
-threads=1 bit for bit (a member's lanes do not depend on its neighbours).
+Simulator's operations on vectors of eight (AVX-512) or four members, and the measured
+difference is 0 here (a rare last-bit difference elsewhere: the compiler may fuse a product and
+a sum differently in the vector code). steps and fallen/diverged are compared exactly;
+threads=2 is compared with threads=1 bit for bit (a member's lanes do not depend on its
+neighbours).
 """
 
 import math
