@@ -208,6 +208,35 @@ def test_a_diverging_member_is_frozen_and_the_others_go_on():
     assert batch.active.all() and batch.error[1] == 0
 
 
+def test_the_four_lane_build_equals_the_simulator(tmp_path):
+    """On a CPU with AVX-512 the library steps eight members a vector; the build for other
+    x86-64 CPUs (x86-64-v3: four lanes, the prelude's other branch) is compiled here from the
+    same model.c and its bs_batch_step put in the batch's place."""
+    import ctypes
+    from bicycle_sim.dynamics import cbuild, codegen
+    compiler = codegen.find_compiler()
+    if compiler is None or not cbuild._accepts(compiler, cbuild.X86_64_V3) \
+            or not cbuild._V3_CPU_FLAGS <= cbuild.cpu_flags():
+        pytest.skip('needs a C compiler and an x86-64-v3 CPU')
+    library = Simulator()._backend.library_path
+    four = tmp_path / 'four.so'
+    cbuild.compile_library(compiler, library.parent / 'model.c', four,
+                           cbuild.BASE_CFLAGS + cbuild.X86_64_V3)
+    group = MEMBERS[:2] + MEMBERS[3:]
+    batch = BatchSimulator(len(group))
+    func, *rest = batch._c_step
+    other = ctypes.CDLL(str(four)).bs_batch_step
+    other.argtypes, other.restype = func.argtypes, func.restype
+    batch._c_step = (other, *rest)
+    batch.reset(**_columns(group))
+    t = np.array([torques[0] for _, torques in group])
+    batch.step(CALLS[0], roll_torque=t[:, 0], rear_wheel_torque=t[:, 1], steer_torque=t[:, 2])
+    for i, (kwargs, torques) in enumerate(group):
+        q, u, steps = _reference(kwargs, torques[:1], CALLS[:1])
+        assert batch.steps[i] == steps
+        assert np.max(np.abs(batch.q[i] - q)) <= TOL and np.max(np.abs(batch.u[i] - u)) <= TOL
+
+
 def test_two_threads_equal_one_bit_for_bit():
     n = 7   # slices of unequal length
     speeds = np.linspace(1.0, 6.0, n)

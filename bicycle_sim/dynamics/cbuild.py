@@ -84,11 +84,12 @@ def compile_flags(compiler, machine=None, cpu=None):
     return BASE_CFLAGS
 
 
-def compile_library(compiler, source, output):
-    """Compile the library ``output`` from ``source`` (model.c) with :func:`compile_flags`,
-    as two units at once (runtime.c's BS_UNIT: the scalar code, and the batch engine's vector
-    code), then link; BuildError with the compiler's message if that fails."""
-    flags = compile_flags(compiler)
+def compile_library(compiler, source, output, flags=None):
+    """Compile the library ``output`` from ``source`` (model.c) with ``flags`` (default
+    :func:`compile_flags`), as two units at once (runtime.c's BS_UNIT: the scalar code, and
+    the batch engine's vector code), then link; BuildError with the compiler's message if that
+    fails."""
+    flags = compile_flags(compiler) if flags is None else flags
     objects = [output.with_name(f'{output.stem}-{unit}.o') for unit in (1, 2)]
     commands = [[compiler, *flags, f'-DBS_UNIT={unit}', '-c', '-o', str(obj), str(source)]
                 for unit, obj in zip((1, 2), objects)]
