@@ -155,6 +155,20 @@ def instructions(libraries, parameters, y, q5, n=2000):
     return counts
 
 
+def _countable(library, directory):
+    """(a build of the current model.c that valgrind can run, a note for the output): valgrind
+    runs no AVX-512, so an x86-64-v4 library is counted as its x86-64-v3 build."""
+    from bicycle_sim.dynamics import cbuild, codegen
+    compiler = codegen.find_compiler()
+    library = pathlib.Path(library)
+    if compiler is None or cbuild.X86_64_V4[0] not in cbuild.compile_flags(compiler):
+        return library, ''
+    v3 = pathlib.Path(directory) / 'current-v3.so'
+    cbuild.compile_library(compiler, library.parent / 'model.c', v3,
+                           cbuild.BASE_CFLAGS + cbuild.X86_64_V3)
+    return v3, '; of the x86-64-v3 build: valgrind runs no AVX-512'
+
+
 def _goal_line(label, key, figure, baseline, unit, absolute=False):
     """One goal: figure, baseline, their ratio, the goal and whether it is met (by the ratio
     against the issue's figure, or with ``absolute`` by the figure itself)."""
@@ -180,7 +194,8 @@ def main(argv=None):
         current = previous_model.RawLibrary(sim._backend.library_path, sim._p)
         costs = bench_derivative(previous, current, sim._y.copy(), float(sim._q5[0]),
                                  args.repeats)
-        counts = instructions({'previous': path, 'current': current.path}, sim._p,
+        counted, note = _countable(current.path, directory)
+        counts = instructions({'previous': path, 'current': counted}, sim._p,
                               sim._y, float(sim._q5[0]))
     print(f'cost per call, best of {args.repeats} alternating (baseline: the previous '
           "formulation, built in this run; goal: the issue's ratio):")
@@ -190,7 +205,7 @@ def main(argv=None):
         parts = [f"{key} {counts['current', key]:.0f} against {counts['previous', key]:.0f} "
                  f"({counts['previous', key] / counts['current', key]:.2f}x)"
                  for key in ('derivative', 'step')]
-        print('  instructions per call (callgrind, independent of the load): '
+        print(f'  instructions per call (callgrind, independent of the load{note}): '
               + ', RK4 '.join(parts))
     print(f'  (the previous formulation built here: derive {built["derive_s"]:.1f} s, '
           f"'basic' CSE + printing {built['generate_s']:.1f} s, -O2 {built['compile_s']:.1f} s)")
