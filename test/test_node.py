@@ -426,13 +426,17 @@ def reset_state(probe, xy_yaw):
 
 @pytest.mark.timing
 def test_paused_node_publishes_at_the_publication_rate(bike, restore):
-    """Paused, the node publishes its frozen state at publish_rate_hz (wall clock)."""
+    """Paused, the node publishes its frozen state at publish_rate_hz (wall clock): the median
+    interval between arrivals over 2 s is 1 / publish_rate_hz to 10 % (a median, so that one
+    stall of the shared machine, followed by a burst, does not decide it; a stall dropped 24
+    of 100 messages of a 1 s count in one CI run), and no more than half of them are missing."""
     bike.pause(True)
     bike.fresh_state()
     t0 = time.monotonic()
-    bike.wait_past('state', t0 + 1.0)
-    samples = [(t, s) for t, s in bike.since('state', t0) if t < t0 + 1.0]
-    assert len(samples) == pytest.approx(PUBLISH, rel=0.1)
+    bike.wait_past('state', t0 + 2.0)
+    arrivals = [t for t, _ in bike.since('state', t0) if t < t0 + 2.0]
+    assert np.median(np.diff(arrivals)) == pytest.approx(1.0 / PUBLISH, rel=0.1)
+    assert 0.5 * 2.0 * PUBLISH <= len(arrivals) <= 1.1 * 2.0 * PUBLISH
 
 
 def test_parameters_are_described_and_bad_updates_refused(bike):
