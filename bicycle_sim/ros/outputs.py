@@ -88,10 +88,10 @@ class Outputs:
             return serialize_message(msg)
         return msg
 
-    def deliver(self, topic, payload, clock_ns):
-        """Publish what :meth:`prepare` returned (if the topic has subscribers or is latched),
-        and serve it live."""
-        if self.subscribed(topic):
+    def deliver(self, topic, payload, clock_ns, subscribed=None):
+        """Publish what :meth:`prepare` returned (if the topic has subscribers or is latched:
+        ``subscribed``, asked now if None), and serve it live."""
+        if self.subscribed(topic) if subscribed is None else subscribed:
             self.publishers[topic].publish(payload)
         if self.view is not None:
             if not isinstance(payload, bytes):
@@ -99,12 +99,13 @@ class Outputs:
             self.view.publish(self.names[topic], payload, clock_ns)
 
     def wanted(self, topics):
-        """Those of ``topics`` needed now: all while recording or serving live, else the
-        latched and the subscribed ones (the node builds no others)."""
-        topics = [topic for topic in topics if topic in self.publishers]
+        """(those of ``topics`` needed now, {topic: :meth:`subscribed` now}): needed are all
+        while recording or serving live, else the subscribed ones (the node builds no others).
+        The graph is asked once a topic; :meth:`deliver` takes the answer."""
+        live = {topic: self.subscribed(topic) for topic in topics if topic in self.publishers}
         if self.recorder is not None or self.view is not None:
-            return topics
-        return [topic for topic in topics if self.subscribed(topic)]
+            return list(live), live
+        return [topic for topic, on in live.items() if on], live
 
     def subscribed(self, topic):
         """True if the topic is latched or has a matched subscription now."""
