@@ -39,6 +39,14 @@ static void set_trig_v(vd *tq, const vd *q, int i)
     }
 }
 
+/* set_hot_trig on every lane: yaw, roll and steer. */
+static void set_hot_trig_v(vd *tq, const vd *q)
+{
+    set_trig_v(tq, q, 2);
+    set_trig_v(tq, q, 3);
+    set_trig_v(tq, q, 6);
+}
+
 /* solve_pitch_trig on the lanes whose stop code e[l] is 0 (a failure sets it to 1). */
 static void solve_pitch_v(const double *p, vd *q, vd *tq, int *e)
 {
@@ -155,9 +163,7 @@ static void full_state_v(const double *p, const vd *y, vd *q, vd *u,
 {
     for (int i = 0; i < 7; ++i)
         q[YQ[i]] = y[i];
-    set_trig_v(cs->tq, q, 2);
-    set_trig_v(cs->tq, q, 3);
-    set_trig_v(cs->tq, q, 6);
+    set_hot_trig_v(cs->tq, q);
     solve_pitch_v(p, q, cs->tq, e);
     vd A[ND * NQ];
     expr_constraints_v(cs->tq, p, q, A);
@@ -291,9 +297,7 @@ static void step_lanes(const double *p, vd *y, vd *q5, const vd *T, double dt, l
         vd tq[2 * NQ];
         for (int i = 0; i < 7; ++i)
             q[YQ[i]] = yt[i];
-        set_trig_v(tq, q, 2);
-        set_trig_v(tq, q, 3);
-        set_trig_v(tq, q, 6);
+        set_hot_trig_v(tq, q);
         solve_pitch_v(p, q, tq, e);
         for (int l = 0; l < W; ++l)
             for (int i = 0; i < NY && !e[l]; ++i)
