@@ -232,6 +232,26 @@ def test_lockstep_takes_an_answer_to_a_reading_of_the_period_even_before_the_sta
     assert not gate.wait(stop) and gate.timeouts == 1 and gate.missing == ('joint_command',)
 
 
+def test_an_answer_accepted_as_a_period_closes_counts_in_that_period():
+    """The race of a ROS thread that accepted an answer (it is being applied) while the
+    stepping thread ends the period: the period waits for it, and the answer is not credited
+    to the next period (which then still waits for its own)."""
+    import threading
+    from bicycle_sim.loop.driver import Lockstep
+    gate, stop = Lockstep(0.05, lambda: {'joint_command': 1}), threading.Event()
+    gate.expect(0)
+    assert gate.accepts(0)                    # accepted; received() is still to come
+    drained = threading.Thread(target=gate.drain, args=(stop,))
+    drained.start()
+    drained.join(0.3)
+    assert drained.is_alive()                 # the period waits for the answer it took
+    gate.received('joint_command')
+    drained.join(5.0)
+    assert not drained.is_alive()
+    gate.expect(10_000_000)
+    assert not gate.wait(stop) and gate.timeouts == 1   # not answered by the old answer
+
+
 def test_real_time_wakes_for_publications_and_commands_and_steps_as_at_every_deadline():
     """At real_time_factor 2 for 0.4 s of simulated time, steer torques submitted from
     another thread at random times: each acts from the step due when it arrived, the

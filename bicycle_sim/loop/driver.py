@@ -45,6 +45,9 @@ class Lockstep:
     for one answer from each publisher stamped with a message of this period (the state, or a
     sensor reading sent in it, whose answer may come before the state is published), and
     :meth:`accepts` tells it to drop the others (stale: answers to earlier periods, counted).
+    An accepted answer belongs to the period that accepted it: the period does not end
+    between :meth:`accepts` and :meth:`received` (the command is applied in between), so an
+    answer that comes as a period closes is neither lost nor credited to the next one.
     So no timing of the processes can pair a command with the wrong state, as long as a
     controller answers one message per period (the balance controller answers every state, or
     with its sensors every encoder reading: by default at the publication rate).
@@ -62,6 +65,8 @@ class Lockstep:
     #: DRAIN_LIMIT): the answers to the frozen states published while paused are all in.
     DRAIN_QUIET = 0.1
     DRAIN_LIMIT = 2.0
+    #: A period ends at the latest this long [s] after an answer it accepted, received or not.
+    IN_FLIGHT_LIMIT = 1.0
 
     def __init__(self, timeout, sources, on_timeout=None):
         """``on_timeout(missing)``: called (stepping thread) with the topics that did not
@@ -73,6 +78,7 @@ class Lockstep:
         self._waiting = {}          # topic -> answers still to come after the publication
         self._stamps = set()        # of the messages sent in this period [ns]
         self._taken = 0             # stamped answers of this period taken before it
+        self._in_flight = 0         # stamped answers accepted, not yet received
         self._last_received = 0.0
         #: Publications answered in time, and those whose wait ran into the timeout.
         self.answered = 0
@@ -108,6 +114,7 @@ class Lockstep:
         (counted)."""
         with self._cond:
             if stamp_ns in self._stamps:
+                self._in_flight += 1
                 return True
             self._last_received = time.monotonic()
             self.stale += 1
@@ -117,6 +124,9 @@ class Lockstep:
         """A command on ``name`` was taken."""
         with self._cond:
             self._last_received = time.monotonic()
+            if name == self.STAMPED and self._in_flight:
+                self._in_flight -= 1
+                self._cond.notify_all()
             left = self._waiting.get(name, 0)
             if left > 1:
                 self._waiting[name] = left - 1
@@ -128,7 +138,10 @@ class Lockstep:
                 self._taken += 1
 
     def _next_period(self):
-        self._waiting, self._stamps, self._taken = {}, set(), 0
+        """(Holding the lock.)  Once the answers accepted in this period are received (they
+        are being applied: at most :data:`IN_FLIGHT_LIMIT` s), the next period begins."""
+        self._cond.wait_for(lambda: not self._in_flight, self.IN_FLIGHT_LIMIT)
+        self._waiting, self._stamps, self._taken, self._in_flight = {}, set(), 0, 0
 
     def drain(self, stop):
         """Wait until no command has arrived for :data:`DRAIN_QUIET` s (or ``stop``)."""
