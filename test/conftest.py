@@ -32,7 +32,7 @@ except ImportError:  # not POSIX: no lock, the pid alone picks the domain
 #: Domain ids whose DDS ports stay clear of Linux's ephemeral port range (Fast DDS and
 #: Cyclone: 0..101 and 215..232); 0, the default every other ROS process uses, is left out.
 DOMAIN_IDS = tuple(range(1, 102)) + tuple(range(215, 233))
-_DOMAIN_LOCKS = []     # the open lock file of the claimed domain, held until the process exits
+_DOMAIN_LOCKS = []     # the open lock file of the claimed domain, held until the run ends
 
 
 @functools.cache
@@ -61,6 +61,12 @@ def ros_domain_id():
         _DOMAIN_LOCKS.append(lock)
         return domain
     return order[0]
+
+
+def pytest_unconfigure(config):
+    """The claimed domain is released with the test process: close its lock file."""
+    while _DOMAIN_LOCKS:
+        _DOMAIN_LOCKS.pop().close()
 
 
 def ros_environment(**extra):
