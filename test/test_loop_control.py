@@ -252,6 +252,37 @@ def test_an_answer_accepted_as_a_period_closes_counts_in_that_period():
     assert not gate.wait(stop) and gate.timeouts == 1   # not answered by the old answer
 
 
+def test_a_resume_drains_the_unstamped_commands_only():
+    """The drain at a resume waits until the Float64 commands stop coming (at most
+    DRAIN_LIMIT); stamped commands (a watchdog's zeros every 20 ms here) do not keep it."""
+    import threading
+    import time
+    from bicycle_sim.loop.driver import Lockstep
+    gate, stop = Lockstep(1.0, lambda: {'joint_command': 1}), threading.Event()
+    gate.DRAIN_LIMIT = 0.5
+
+    def drain_while(name):
+        done = threading.Event()
+
+        def send():
+            while not done.is_set():
+                if name != gate.STAMPED or gate.accepts(0):
+                    gate.received(name)
+                time.sleep(0.02)
+        sender = threading.Thread(target=send)
+        sender.start()
+        start = time.monotonic()
+        gate.drain(stop)
+        elapsed = time.monotonic() - start
+        done.set()
+        sender.join(5.0)
+        return elapsed
+
+    assert drain_while('joint_command') < gate.DRAIN_LIMIT   # quiet at once: 0.1 s
+    assert gate.stale > 0                                    # the zeros answered nothing
+    assert drain_while('roll_torque') >= gate.DRAIN_LIMIT    # never quiet: up to the limit
+
+
 def test_real_time_wakes_for_publications_and_commands_and_steps_as_at_every_deadline():
     """At real_time_factor 2 for 0.4 s of simulated time, steer torques submitted from
     another thread at random times: each acts from the step due when it arrived, the

@@ -55,14 +55,17 @@ class Lockstep:
     The Float64 topics carry no stamp: the first command on each after a publication answers
     it.  That holds once no answer to an earlier publication is in flight: :meth:`drain` (at
     every resume, when the frozen state has been published at the wall rate and answered many
-    times) waits until the commands stop coming.  A timeout breaks that order until the next
-    drain (it is counted and reported).
+    times) waits until the Float64 commands stop coming.  A timeout breaks that order until the
+    next drain (it is counted and reported).  Stamped answers need no drain: the first period
+    after a resume publishes a later stamp than the frozen state's, so a late answer to that
+    is stale.  (So the balance controller's watchdog, which sends stamped zero torques every
+    0.1 s while it gets no input, does not keep a resume waiting.)
     """
 
     #: The command topic whose answers are matched by their stamp.
     STAMPED = JOINT_COMMAND_TOPIC
-    #: A resume waits until no command has come for this long [s] of wall time (at most
-    #: DRAIN_LIMIT): the answers to the frozen states published while paused are all in.
+    #: A resume waits until no Float64 command has come for this long [s] of wall time (at
+    #: most DRAIN_LIMIT): the answers to the frozen states published while paused are all in.
     DRAIN_QUIET = 0.1
     DRAIN_LIMIT = 2.0
     #: A period ends at the latest this long [s] after an answer it accepted, received or not.
@@ -79,7 +82,7 @@ class Lockstep:
         self._stamps = set()        # of the messages sent in this period [ns]
         self._taken = 0             # stamped answers of this period taken before it
         self._in_flight = 0         # stamped answers accepted, not yet received
-        self._last_received = 0.0
+        self._last_unstamped = 0.0    # when the last Float64 command came [monotonic s]
         #: Publications answered in time, and those whose wait ran into the timeout.
         self.answered = 0
         self.timeouts = 0
@@ -116,15 +119,15 @@ class Lockstep:
             if stamp_ns in self._stamps:
                 self._in_flight += 1
                 return True
-            self._last_received = time.monotonic()
             self.stale += 1
             return False
 
     def received(self, name):
         """A command on ``name`` was taken."""
         with self._cond:
-            self._last_received = time.monotonic()
-            if name == self.STAMPED and self._in_flight:
+            if name != self.STAMPED:
+                self._last_unstamped = time.monotonic()
+            elif self._in_flight:
                 self._in_flight -= 1
                 self._cond.notify_all()
             left = self._waiting.get(name, 0)
@@ -144,12 +147,13 @@ class Lockstep:
         self._waiting, self._stamps, self._taken, self._in_flight = {}, set(), 0, 0
 
     def drain(self, stop):
-        """Wait until no command has arrived for :data:`DRAIN_QUIET` s (or ``stop``)."""
+        """Wait until no Float64 command has arrived for :data:`DRAIN_QUIET` s (or
+        ``stop``)."""
         limit = time.monotonic() + self.DRAIN_LIMIT
         while not stop.is_set():
             now = time.monotonic()
             with self._cond:
-                quiet = now - self._last_received
+                quiet = now - self._last_unstamped
             if quiet >= self.DRAIN_QUIET or now >= limit:
                 break
             stop.wait(self.DRAIN_QUIET - quiet)
