@@ -7,7 +7,8 @@ state (pose = the ``pose`` topic, twist = the ``odom`` twist rotated into the fi
 acceleration = a finite difference of stepped twists), setting it (round trip, what cannot be
 honoured), the resets, the simulation states and the SimulateSteps action (feedback, cancel).
 A second node checks that STATE_QUITTING ends the process with status 0.  The first tests
-check the ROS-free kinematics of :mod:`bicycle_sim.interface.entity_state` on the core.
+check the ROS-free kinematics of :mod:`bicycle_sim.interface.entity_state` on the core; one
+checks the action's feedback after a cancel without DDS (a race seen on a loaded machine).
 """
 
 import math
@@ -472,6 +473,27 @@ def test_simulate_steps_reports_feedback_and_is_cancellable(control):
     assert outcome.status == GoalStatus.STATUS_ABORTED
     assert 'playing' in outcome.result.result.error_message
     control.set_state(2)
+
+
+def test_feedback_between_a_cancel_and_the_goals_end_counts_the_goals_steps():
+    """The feedback timer may fire after a cancel stopped the loop's grant (which zeroes the
+    steps it has left) and before the goal ends: completed + remaining is still the goal's."""
+    from bicycle_sim.loop.simulation import SimulationLoop
+    from bicycle_sim.ros.sim_control import _Grant, SimulationControl
+    loop = SimulationLoop(Simulator(), DEFAULTS)
+    loop.pause(True)
+    loop.grant(100)
+    loop.tick(30)
+    assert loop.cancel_grant() and loop.granted == 0
+    feedback = []
+
+    class Goal:
+        publish_feedback = staticmethod(feedback.append)
+    control = SimulationControl.__new__(SimulationControl)   # only what _progress reads
+    control._loop = loop
+    control._grant = grant = _Grant(100, Goal())
+    control._progress(grant)
+    assert [(f.completed_steps, f.remaining_steps) for f in feedback] == [(30, 70)]
 
 
 def test_quitting_ends_the_node_with_status_zero(tmp_path):

@@ -217,8 +217,9 @@ class SimulationControl:
         with self._loop.lock:
             if self._grant is not grant:
                 return
-            taken, remaining = self._loop.granted_taken, max(self._loop.granted, 0)
-        self._feedback(grant.owner, taken, remaining)
+            taken = self._loop.granted_taken
+        # Of the goal's steps, not the loop's grant: a cancel zeroes that before the goal ends.
+        self._feedback(grant.owner, taken, grant.steps - taken)
 
     @staticmethod
     def _feedback(goal_handle, completed, remaining):
