@@ -155,9 +155,9 @@ def test_load_run_reads_the_imu_and_analyze_plots_it_against_the_truth(tmp_path)
 def test_the_controller_node_rides_on_the_sensors_alone(tmp_path, probe):
     """Simulator (sensors:=true, default noise) and balance_controller (input:=sensors) over
     DDS at 3 m/s from a roll rate of 0.5 rad/s: |roll| < 5 deg after 5 s, as with the truth
-    (test_controller_e2e.py); the bicycle alone falls within about a second there.  In real
-    time (at 2x, with one core kept busy by another process, the late answers let it fall
-    after 8.6 s in one run of three)."""
+    (test_controller_e2e.py); the bicycle alone falls within about a second there.  At 1x
+    real time: at 2x, with one core kept busy by another process, the late answers let it
+    fall after 8.6 s in one run of three."""
     import shutil
     import subprocess
     import sys
