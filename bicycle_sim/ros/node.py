@@ -320,7 +320,7 @@ class BicycleSimNode(Node):
             clock_ns = self._loop.clock_ns
             if self._lockstep is not None:
                 self._lockstep.expect(clock_ns)
-            messages, (wanted, live) = [], out.wanted(topics.STATE_TOPICS)
+            messages, (wanted, subscribed) = [], out.wanted(topics.STATE_TOPICS)
             if wanted:   # else nobody would receive them
                 messages = list(self._messages.update(
                     Snapshot(self._loop.sim, clock_ns), wanted).items())
@@ -329,7 +329,7 @@ class BicycleSimNode(Node):
                                  if not messages else self._messages.clock))
             messages = [(t, out.prepare(t, m, clock_ns)) for t, m in messages]
         for topic, payload in messages:
-            out.deliver(topic, payload, clock_ns, live.get(topic))   # /clock: asked there
+            out.deliver(topic, payload, clock_ns, subscribed.get(topic))   # /clock: asked there
         out.broadcast_time(clock_ns)
 
     def _send_event(self, kind, info):

@@ -102,10 +102,11 @@ class Outputs:
         """(those of ``topics`` needed now, {topic: :meth:`subscribed` now}): needed are all
         while recording or serving live, else the subscribed ones (the node builds no others).
         The graph is asked once a topic; :meth:`deliver` takes the answer."""
-        live = {topic: self.subscribed(topic) for topic in topics if topic in self.publishers}
+        subscribed = {topic: self.subscribed(topic) for topic in topics
+                      if topic in self.publishers}
         if self.recorder is not None or self.view is not None:
-            return list(live), live
-        return [topic for topic, on in live.items() if on], live
+            return list(subscribed), subscribed
+        return [topic for topic, on in subscribed.items() if on], subscribed
 
     def subscribed(self, topic):
         """True if the topic is latched or has a matched subscription now."""
