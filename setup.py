@@ -15,7 +15,9 @@ setup(
     data_files=[
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
-        ('share/' + package_name + '/config', glob('config/*.yaml')),
+        ('share/' + package_name + '/config',
+         glob('config/*.yaml') + glob('config/*.rviz') + glob('config/*.json')),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
         ('share/' + package_name + '/config/bicycles', glob('config/bicycles/*.yaml')),
         ('share/' + package_name + '/config/sweeps', glob('config/sweeps/*.yaml')),
     ],
@@ -31,6 +33,7 @@ setup(
             'bicycle_sim = bicycle_sim.cli:main',
             'bicycle_sim_node = bicycle_sim.ros.node:main',
             'balance_controller = bicycle_sim.ros.controller_node:main',
+            'resume_when_controlled = bicycle_sim.ros.starter:main',
         ],
         # Gymnasium's plugin group (loaded by Gymnasium 0.26-0.29; 1.x registers on import of
         # bicycle_sim.envs): the name is the namespace, the function registers the envs.

@@ -423,3 +423,86 @@ def ros_node():
     ros = RosContext('observer')
     yield ros.node
     ros.close()
+
+
+# ------------------------------------------------------------------------------------------
+# the package built with colcon, and the ros2 command line
+
+REPO = Path(__file__).resolve().parents[1]
+PACKAGE = 'bicycle_sim'
+_NOT_SOURCE = {'.git', '.venv', '.cache', 'build', 'install', 'log', '.pytest_cache',
+               '__pycache__', 'runs'}
+
+
+def repo_files():
+    """Relative paths of the repository's source files (tracked and untracked-but-not-ignored,
+    as git lists them; without git, every file but build products)."""
+    try:
+        out = subprocess.run(['git', 'ls-files', '--cached', '--others', '--exclude-standard'],
+                             cwd=REPO, capture_output=True, text=True, check=True).stdout
+        files = [Path(line) for line in out.splitlines() if line]
+    except (OSError, subprocess.CalledProcessError):
+        files = [p.relative_to(REPO) for p in REPO.rglob('*') if p.is_file()]
+    return [f for f in files
+            if not _NOT_SOURCE.intersection(f.parts) and not f.parts[0].endswith('.egg-info')
+            and (REPO / f).is_file()]
+
+
+def venv_tool(name):
+    """The venv's console script ``name``, else the one on PATH, else None."""
+    return shutil.which(name, path=str(Path(sys.prefix) / 'bin')) or shutil.which(name)
+
+
+@pytest.fixture(scope='session')
+def colcon_install(tmp_path_factory):
+    """The repository copied into a workspace's ``src`` and built with ``colcon build``; the
+    workspace's ``install`` directory (``install/bicycle_sim`` is the package's prefix)."""
+    from bicycle_sim import Simulator
+    Simulator()   # build the generated-code cache (shared with the built package) first
+    colcon = venv_tool('colcon')
+    if colcon is None:
+        pytest.skip('colcon is not installed')
+    base = tmp_path_factory.mktemp('colcon')
+    src = base / 'src' / PACKAGE
+    for rel in repo_files():
+        (src / rel).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(REPO / rel, src / rel)
+    env = {k: v for k, v in os.environ.items()
+           if k not in ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH', 'CMAKE_PREFIX_PATH')}
+    res = subprocess.run([colcon, 'build', '--base-paths', str(base / 'src'),
+                          '--build-base', str(base / 'build'),
+                          '--install-base', str(base / 'install')],
+                         cwd=base, env=env, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    assert f'Finished <<< {PACKAGE}' in res.stdout
+    return base / 'install'
+
+
+def workspace_environment(install, **extra):
+    """``ros_environment`` with the colcon install overlaid the way its ``setup.sh`` does it:
+    the package's prefix first on AMENT_PREFIX_PATH (then the venv, itself an ament prefix of
+    the ROS wheels, then whatever was sourced), its site-packages first on PYTHONPATH, the
+    venv's scripts on PATH."""
+    prefix = install / PACKAGE
+    site = prefix / 'lib' / f'python{sys.version_info.major}.{sys.version_info.minor}' / \
+        'site-packages'
+
+    def joined(first, name):
+        rest = [p for p in os.environ.get(name, '').split(os.pathsep) if p and p not in first]
+        return os.pathsep.join([*first, *rest])
+
+    return ros_environment(
+        AMENT_PREFIX_PATH=joined([str(prefix), sys.prefix], 'AMENT_PREFIX_PATH'),
+        PYTHONPATH=joined([str(site)], 'PYTHONPATH'),
+        PATH=joined([str(Path(sys.prefix) / 'bin')], 'PATH'), **extra)
+
+
+def ros2_command():
+    """The ``ros2`` command line: a sourced ROS 2 installation's, or the copy of the Jazzy
+    sources that ``make test`` installs into the venv from ../shared/ros2-tools; skips the test
+    with one line where neither exists."""
+    path = shutil.which('ros2') or venv_tool('ros2')
+    if path is None:
+        pytest.skip('no ros2 command line: source a ROS 2 Jazzy installation, or run make test '
+                    'where ../shared/ros2-tools exists')
+    return path

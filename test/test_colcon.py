@@ -11,7 +11,6 @@ directly (its hooks are checked to say exactly that).
 
 import os
 from pathlib import Path
-import shutil
 import signal
 import subprocess
 import sys
@@ -21,46 +20,12 @@ from types import SimpleNamespace
 from conftest import ros_environment, RosContext, wait_until
 import pytest
 
-REPO = Path(__file__).resolve().parents[1]
 PACKAGE = 'bicycle_sim'
-EXCLUDE = {'.git', '.venv', '.cache', 'build', 'install', 'log', '.pytest_cache', '__pycache__',
-           'runs'}
-
-
-def repo_files():
-    """Relative paths of the repository's source files."""
-    try:
-        out = subprocess.run(['git', 'ls-files', '--cached', '--others', '--exclude-standard'],
-                             cwd=REPO, capture_output=True, text=True, check=True).stdout
-        files = [Path(line) for line in out.splitlines() if line]
-    except (OSError, subprocess.CalledProcessError):
-        files = [p.relative_to(REPO) for p in REPO.rglob('*') if p.is_file()]
-    return [f for f in files
-            if not EXCLUDE.intersection(f.parts) and not f.parts[0].endswith('.egg-info')
-            and (REPO / f).is_file()]
 
 
 @pytest.fixture(scope='module')
-def install(tmp_path_factory):
-    from bicycle_sim import Simulator
-    Simulator()   # build the generated-code cache (shared with the built package) first
-    colcon = shutil.which('colcon', path=str(Path(sys.prefix) / 'bin')) or shutil.which('colcon')
-    if colcon is None:
-        pytest.skip('colcon is not installed')
-    base = tmp_path_factory.mktemp('colcon')
-    src = base / 'src' / PACKAGE
-    for rel in repo_files():
-        (src / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy2(REPO / rel, src / rel)
-    env = {k: v for k, v in os.environ.items()
-           if k not in ('AMENT_PREFIX_PATH', 'COLCON_PREFIX_PATH', 'CMAKE_PREFIX_PATH')}
-    res = subprocess.run([colcon, 'build', '--base-paths', str(base / 'src'),
-                          '--build-base', str(base / 'build'),
-                          '--install-base', str(base / 'install')],
-                         cwd=base, env=env, capture_output=True, text=True, timeout=600)
-    assert res.returncode == 0, res.stdout + res.stderr
-    assert f'Finished <<< {PACKAGE}' in res.stdout
-    return base / 'install'
+def install(colcon_install):
+    return colcon_install
 
 
 def test_install_tree_has_the_ros2_run_layout(install):

@@ -335,3 +335,123 @@ def test_real_time_wakes_for_publications_and_commands_and_steps_as_at_every_dea
         reference.advance(steps - reference.sim.steps)
         assert np.array_equal(reference.sim.q, q)
     assert np.max(np.abs(published[-1][1] - published[0][1])) > 0.1
+
+
+# ------------------------------------------------------------------------------------------
+# the end of a run with a duration: the bicycle stopped for good ends it (as simulate ends)
+
+def _falling_loop(**settings):
+    """A SimulationLoop of a bicycle that falls alone (2 m/s: |steer| beyond steer_limit at
+    0.920 s), recording its publications."""
+    loop = SimulationLoop(Simulator(), dict(st.defaults(), initial_speed=2.0, **settings))
+    loop.published = []
+    loop.on_publish = lambda: loop.published.append(loop.clock_ns)
+    return loop
+
+
+def _driver_thread(loop, real_time_factor, end_ns):
+    import threading
+    from bicycle_sim.loop.driver import Driver
+    from bicycle_sim.loop.realtime import FixedRateScheduler
+    driver = Driver(loop, FixedRateScheduler(0.001, real_time_factor), end_ns=end_ns)
+    driver.ends = []
+    driver.on_end = lambda: driver.ends.append(loop.clock_ns) or driver.stop.set()
+    thread = threading.Thread(target=driver.run)
+    thread.start()
+    return driver, thread
+
+
+@pytest.mark.parametrize('real_time_factor', [0.0, 50.0])
+def test_a_fall_with_on_fall_stop_ends_a_run_with_an_end_at_once(real_time_factor):
+    loop = _falling_loop()
+    driver, thread = _driver_thread(loop, real_time_factor, 6_000_000_000)
+    thread.join(30.0)
+    assert not thread.is_alive()
+    assert loop.fallen and loop.fall_reason == 'steer' and loop.falls == 1
+    fall_ns = loop.clock_ns
+    assert driver.ends == [fall_ns] and 900_000_000 < fall_ns < 950_000_000
+    assert loop.published[-1] == fall_ns   # the state at the fall went out
+    stats = driver.statistics(0.0)
+    assert stats['state'] == 'fallen' and stats['falls'] == 1
+    assert stats['steps'] == loop.steps_taken == loop.sim.steps == fall_ns // 1_000_000
+
+
+def test_a_run_without_an_end_waits_for_a_reset_and_counts_only_the_steps_taken():
+    """Real time, no end: fallen, the bicycle stands; the ticks go on (the frozen state is
+    published at the wall rate), the steps do not."""
+    import time
+    loop = _falling_loop()
+    driver, thread = _driver_thread(loop, 50.0, None)
+    try:
+        wait = time.monotonic() + 30.0
+        while not loop.fallen and time.monotonic() < wait:
+            time.sleep(0.005)
+        assert loop.fallen
+        fall_ns, ticks = loop.clock_ns, driver.scheduler.statistics.ticks
+        time.sleep(0.2)                         # 10 s of the grid at a factor of 50
+        assert thread.is_alive() and driver.ends == [] and loop.clock_ns == fall_ns
+        stats = driver.statistics(0.0)
+        assert stats['steps'] == fall_ns // 1_000_000 and stats['ticks'] > ticks + 1000
+    finally:
+        driver.stop.set()
+        thread.join(10.0)
+
+
+@pytest.mark.parametrize('real_time_factor', [0.0, 20.0])
+def test_paused_ticks_are_not_steps(real_time_factor):
+    """Paused (in real time the ticks go on, publishing the frozen state) no step counts;
+    the steps granted while paused do."""
+    import time
+    loop = SimulationLoop(Simulator(), st.defaults())
+    loop.tick(250)
+    loop.pause(True)
+    driver, thread = _driver_thread(loop, real_time_factor, 10_000_000_000)
+    try:
+        time.sleep(0.2)                          # 4 s of the grid at a factor of 20
+        stats = driver.statistics(0.0)
+        assert loop.clock_ns == 250_000_000 and driver.ends == [] and thread.is_alive()
+        assert stats['state'] == 'paused' and stats['steps'] == 250
+        assert stats['ticks'] > (1000 if real_time_factor else -1)   # ~4000 in real time
+        loop.grant(5)
+        wait = time.monotonic() + 10.0
+        while loop.granting and time.monotonic() < wait:
+            time.sleep(0.005)
+        assert driver.statistics(0.0)['steps'] == 255 and loop.clock_ns == 255_000_000
+    finally:
+        driver.stop.set()
+        thread.join(10.0)
+
+
+def test_a_failed_integration_ends_a_run_with_an_end():
+    loop = SimulationLoop(Simulator(), dict(st.defaults(), initial_speed=0.0, initial_roll=0.3,
+                                            initial_roll_rate=0.0, fall_angle=1.55,
+                                            steer_limit=np.pi, command_timeout=0.0))
+    loop.receive('roll_torque', 200.0)
+    driver, thread = _driver_thread(loop, 0.0, 6_000_000_000)
+    thread.join(30.0)
+    assert not thread.is_alive() and loop.diverged and not loop.fallen
+    assert driver.ends == [loop.clock_ns] and loop.clock_ns < 1_000_000_000
+    assert driver.statistics(0.0)['steps'] == loop.clock_ns // 1_000_000
+
+
+def test_falls_with_on_fall_reset_run_to_the_end():
+    loop = _falling_loop(on_fall='reset')
+    driver, thread = _driver_thread(loop, 0.0, 2_000_000_000)
+    thread.join(30.0)
+    assert not thread.is_alive() and driver.ends == [2_000_000_000]
+    assert loop.falls == 2 and not loop.fallen
+    assert driver.statistics(0.0)['steps'] == 2000
+
+
+def test_a_fall_during_granted_steps_ends_a_run_with_an_end():
+    loop = _falling_loop()
+    loop.done = []
+    loop.on_steps_done = lambda taken, cancelled: loop.done.append((taken, cancelled))
+    loop.pause(True)
+    loop.grant(5000)
+    driver, thread = _driver_thread(loop, 1.0, 6_000_000_000)
+    thread.join(30.0)
+    assert not thread.is_alive() and loop.fallen and loop.paused
+    assert loop.done == [(loop.sim.steps, False)] and driver.ends == [loop.clock_ns]
+    assert loop.published[-1] == loop.clock_ns
+    assert driver.statistics(0.0)['steps'] == loop.clock_ns // 1_000_000 == loop.sim.steps

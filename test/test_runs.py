@@ -257,3 +257,62 @@ def test_killed_node_leaves_all_but_the_last_second(tmp_path, node_process, prob
     assert summary['complete'] is False and 'truncated' in summary['note']
     # everything older than about a second survived
     assert summary['duration_s'] >= elapsed - 1.5
+
+
+def _loop_statistics(log):
+    """The ``loop statistics: key=value, ...`` the node logged at exit, as a dict of str."""
+    import re
+    line = re.search(r'loop statistics: ([^;\n]*)', log)
+    assert line, log
+    return dict(item.split('=', 1) for item in line.group(1).split(', '))
+
+
+def test_a_node_run_with_a_duration_ends_at_a_fall(tmp_path, node_process):
+    """``duration: 6`` at 3 m/s (it falls alone at 1.646 s), as fast as possible: the node
+    exits by itself with status 0 at the fall, as simulate ends, the recording complete; the
+    analysis says it fell, when, and the statistics count the steps taken, not the ticks."""
+    pytest.importorskip('rclpy')
+    path = tmp_path / 'fall.mcap'
+    node = node_process(('record', str(path)), ('duration', 6.0), ('initial_speed', 3.0),
+                        ('real_time_factor', 0.0))
+    try:
+        code = node.proc.wait(60.0)
+    except subprocess.TimeoutExpired:
+        pytest.fail(f'the node did not end by itself within 60 s:\n{node.log()}')
+    log = node.log()
+    assert code == 0, log
+    assert 'on_fall=stop: the run ends' in log and 'fell at clock 1.646 s (duration 6 s' in log
+    reference = headless.simulate_to_mcap(tmp_path / 'sim.mcap', 6.0, {'initial_speed': 3.0},
+                                          progress=False)
+    assert reference['fell'] and reference['fall_time_s'] == pytest.approx(1.646, abs=1e-9)
+    fall_ns = round(reference['fall_time_s'] * 1e9)
+    assert recording.read_mcap(path).complete
+    run = runs.load_run(path)
+    assert run.fallen_ns == [fall_ns] and run.time_ns[-1] == fall_ns   # the state at the fall
+    summary = analysis.summarize(run)
+    assert summary['fell'] and summary['complete']
+    # Times from the first recorded state (the node's is at the first publication).
+    assert summary['fall_time_s'] == pytest.approx(1.646 - run.time[0], abs=1e-9)
+    assert f"fell at {summary['fall_time_s']:.3f} s" in analysis.format_summary(summary)
+    assert replay.replay(run)['max_state_deviation'] < 1e-9
+    stats = _loop_statistics(log)
+    assert stats['state'] == 'fallen' and float(stats['sim_time']) == pytest.approx(1.646)
+    assert int(stats['steps']) == 1646 <= int(stats['ticks'])
+
+
+def test_the_demo_of_a_bicycle_that_falls_ends_by_itself(tmp_path):
+    """``make run SPEED=2.0``: it falls alone at 0.92 s (real time), so the demo ends in a few
+    seconds with the analysis of its recording."""
+    pytest.importorskip('rclpy')
+    from conftest import ros_environment
+    cmd = [sys.executable, '-m', 'bicycle_sim.cli', 'demo', '--speed', '2.0', '--duration',
+           '6', '--record-dir', str(tmp_path)]
+    try:
+        out = subprocess.run(cmd, capture_output=True, text=True, timeout=60.0,
+                             env=ros_environment())
+    except subprocess.TimeoutExpired:
+        pytest.fail('the demo did not end by itself within 60 s')
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert 'fell at 0.9' in out.stdout and 'recorded ' in out.stdout, out.stdout
+    assert 'the bicycle fell at clock 0.920 s' in out.stderr, out.stderr
+    assert len(list(tmp_path.glob('*.mcap'))) == 1

@@ -45,31 +45,15 @@ def _start_when_controlled(node_process):
     """Resume the paused simulator once the controller answers its states; False if the
     controller does not within :data:`CONTROLLER_TIMEOUT` (or the simulator exits)."""
     import rclpy
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
-    from sensor_msgs.msg import JointState
-    from std_srvs.srv import SetBool
+
+    from bicycle_sim.ros.starter import resume_when_controlled
 
     context = rclpy.Context()
-    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO)
+    rclpy.init(context=context, signal_handler_options=SignalHandlerOptions.NO,
+               args=['--ros-args', '-p', f'timeout:={CONTROLLER_TIMEOUT!r}'])
     try:
-        node = rclpy.create_node('bicycle_sim_demo', context=context)
-        answers = []
-        # Non-zero: the law's answer to the frozen state (roll rate 0.5 rad/s), not the zero
-        # torques the controller publishes while it waits for states.
-        node.create_subscription(JointState, 'joint_command',
-                                 lambda msg: any(msg.effort) and answers.append(msg), 10)
-        pause = node.create_client(SetBool, 'pause')
-        executor = SingleThreadedExecutor(context=context)
-        executor.add_node(node)
-        deadline = time.monotonic() + CONTROLLER_TIMEOUT
-        while len(answers) < 10 or not pause.service_is_ready():
-            if time.monotonic() > deadline or node_process.poll() is not None:
-                return False
-            executor.spin_once(timeout_sec=0.05)
-        future = pause.call_async(SetBool.Request(data=False))
-        executor.spin_until_future_complete(future, timeout_sec=10.0)
-        return future.done() and future.result().success
+        return resume_when_controlled(context, lambda: node_process.poll() is None)
     finally:
         rclpy.try_shutdown(context=context)
 

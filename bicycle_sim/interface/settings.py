@@ -72,7 +72,8 @@ SETTINGS = (
                 'accuracy check of the integrator may stop the run first (an integration error).',
                 (0.01, _PI)),
     SettingSpec('on_fall', 'stop', 'What a fall does: "stop" (the bicycle stops until '
-                'reset) or "reset" (back to the initial conditions at once).'),
+                'reset; with a duration the run ends there) or "reset" (back to the initial '
+                'conditions at once).'),
     SettingSpec('publish_clock', False, 'Publish the simulation time on /clock '
                 '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
     SettingSpec('frame_id', 'odom', 'Fixed frame of pose, odom, markers and /tf.',
@@ -90,7 +91,8 @@ SETTINGS = (
     SettingSpec('record', '', 'Record the run: a path ending in .mcap, or a directory in which '
                 '<YYYYmmdd-HHMMSS>.mcap is created; empty = no recording.', read_only=True),
     SettingSpec('duration', 0.0, 'Stop the node after this much simulated time [s] (paused '
-                'time does not count); 0 = run until SIGINT/SIGTERM.', (0.0, 1e9),
+                'time does not count), or before at a fall with on_fall "stop" or a failed '
+                'integration, as simulate ends; 0 = run until SIGINT/SIGTERM.', (0.0, 1e9),
                 read_only=True),
     SettingSpec('lockstep', False, 'With real_time_factor 0: after each publication wait '
                 'until every torque topic that has a publisher has answered (or '

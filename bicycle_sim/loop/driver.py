@@ -16,7 +16,16 @@
   deterministic program;
 * through a grant of steps while paused (``SimulationLoop.grant``: StepSimulation), as fast as
   possible at any real-time factor;
-* until the clock reaches ``end_ns`` (the node's ``duration``, simulated time), exactly.
+* until the clock reaches ``end_ns`` (the node's ``duration``, simulated time), exactly, or,
+  in a run with an ``end_ns``, until the bicycle stops for good before it (``loop.stopped``: a
+  fall with ``on_fall: stop``, a reset after a fall that failed, a failed integration): the
+  run ends at once with the state at the stop, as headless ``bicycle_sim simulate`` does.  (A
+  run without an end waits for a reset; paused time never counts, so a paused run with an end
+  waits to be resumed.)
+
+:meth:`Driver.statistics` counts as ``steps`` the steps integrated (``loop.steps_taken``);
+``ticks`` are the ticks of the fixed-rate grid run, which go on while nothing moves (paused,
+fallen) to publish the frozen state in real time, and which the lateness statistics are about.
 
 While nothing moves at ``real_time_factor == 0`` (paused, fallen) it publishes at the
 publication rate of the wall clock, so subscribers still see the frozen state.
@@ -208,12 +217,14 @@ class Driver:
         now = time.monotonic()
         with self.loop.lock:
             clock_ns, status, falls = self.loop.clock_ns, self.loop.status, self.loop.falls
+            steps = self.loop.steps_taken
         values = {
             'state': status,
             'sim_time': f'{s_from_ns(clock_ns):.6f}',
             'wall_time': f'{now - wall_start:.6f}',
             'real_time_factor_target': f'{self.scheduler.real_time_factor:g}',
-            'steps': s['ticks'],
+            'steps': steps,
+            'ticks': s['ticks'],
             'wakeups': self.wakeups,
             'missed_deadlines': s['missed_deadlines'],
             'resynchronisations': s['resynchronisations'],
@@ -293,10 +304,12 @@ class Driver:
         return n
 
     def _end_reached(self):
-        """True once the clock is at end_ns; the first time, the final state is published
+        """True once the run with an end_ns is over: the clock is at end_ns, or the bicycle
+        stopped for good (``loop.stopped``); the first time, the final state is published
         (unless that tick just did) and on_end runs."""
         loop = self.loop
-        if not self._ended and self.end_ns is not None and loop.clock_ns >= self.end_ns:
+        if (not self._ended and self.end_ns is not None
+                and (loop.clock_ns >= self.end_ns or loop.stopped)):
             self._ended = True
             if loop.phase != 0:
                 loop.phase = 0
@@ -355,9 +368,8 @@ class Driver:
             loop.tick(limited)
             scheduler.advance(limited)
             n -= limited
-            if limited < chunk:   # stopped at end_ns
-                self._end_reached()
-                return
             if (published and self.lockstep is not None and loop.running
                     and scheduler.real_time_factor == 0.0):
                 self.lockstep.wait(self.stop)
+            if self._end_reached() or limited < chunk:   # at end_ns, or stopped for good
+                return

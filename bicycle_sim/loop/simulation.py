@@ -105,6 +105,9 @@ class SimulationLoop:
         self.diverged = False
         self.falls = 0
         self.fall_reason = None   # of the last fall: 'roll' or 'steer'
+        #: Steps integrated since the loop was made (granted ones included, across resets):
+        #: ticks while nothing moves (paused, fallen, diverged) take none.
+        self.steps_taken = 0
         #: False: no fall detection (replay of a recording whose resets say where it fell).
         self.detect_falls = True
         self.error = None
@@ -148,6 +151,12 @@ class SimulationLoop:
         """True while the bicycle moves: not paused (but for granted steps), fallen or
         diverged."""
         return not ((self.paused and self.granted <= 0) or self.fallen or self.diverged)
+
+    @property
+    def stopped(self):
+        """True while the bicycle stays stopped until a reset: fallen (``on_fall: stop``, or
+        the reset after the fall failed) or diverged."""
+        return self.fallen or self.diverged
 
     @property
     def status(self):
@@ -312,6 +321,7 @@ class SimulationLoop:
                     self._fell(roll, 'roll')
                 elif abs(q[STEER]) > self.steer_limit:
                     self._fell(roll, 'steer')
+            self.steps_taken += taken
         return taken
 
     def _count_granted(self, m):

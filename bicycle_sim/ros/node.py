@@ -56,7 +56,9 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
     (and the torque commands, with the same guards) are served on a Foxglove WebSocket server
     (:mod:`bicycle_sim.ros.foxglove`).
     ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz wall clock)  the loop statistics:
-        sim_time, wall_time, real_time_factor (target and measured), steps, missed_deadlines,
+        sim_time, wall_time, real_time_factor (target and measured), steps (integrated: none
+        while paused, fallen or diverged; ``sim_time * rate_hz`` unless a reset restarted the
+        clock), ticks (of the fixed-rate loop, also while nothing moves), missed_deadlines,
         resynchronisations, dropped_steps, lateness_p50/p99/max/mean_us, lag_us (how far the
         simulation clock trails the wall clock), cpu_percent (of one core, since the last
         report), state (running, paused, fallen, diverged).  The same summary is logged at
@@ -67,10 +69,19 @@ Services
         simulation clock continues (stamps never go backwards), commands are cleared, ``fallen``
         becomes false; the paused state is kept.
     ``pause`` (std_srvs/SetBool)  true pauses, false resumes.  While paused (or stopped after a
-        fall or a failed integration) messages keep coming at ``publish_rate_hz`` with the frozen
-        stamp, and commands received then start their timeout at the frozen time.
+        fall or a failed integration, in a run without ``duration``) messages keep coming at
+        ``publish_rate_hz`` with the frozen stamp, and commands received then start their
+        timeout at the frozen time.
     simulation_interfaces (step_simulation, simulate_steps, reset_simulation, entity state...):
         :mod:`bicycle_sim.ros.sim_control`.
+
+The end of a run: with ``duration`` > 0 the node exits (status 0, the recording closed) once
+that much simulated time has elapsed (paused time does not count), or at once when the bicycle
+stops for good before: a fall with ``on_fall: stop`` (or a fall whose reset failed) or a failed
+integration, as headless ``bicycle_sim simulate`` ends; no reset is waited for, and the
+recording ends with the state at the fall and ``fallen`` true (``bicycle_sim analyze``: fell at
+that time).  With ``duration`` 0 it runs until SIGINT/SIGTERM, and a fall with ``on_fall:
+stop`` stops the bicycle until ``reset``.
 
 Parameters: :data:`bicycle_sim.interface.settings.SETTINGS` (``config/bicycle_sim.yaml``);
 stepping (real time, as fast as possible, lockstep, ``duration``): :mod:`bicycle_sim.loop.driver`.
@@ -155,15 +166,15 @@ class BicycleSimNode(Node):
         self._diag_last = (time.monotonic(), time.process_time(), self._loop.clock_ns)
         self._wall_start = time.monotonic()
         self.create_timer(1.0, self._publish_diagnostics, clock=steady)
-        #: Done when the node should stop (``duration`` of simulated time elapsed, QUITTING,
-        #: or the stepping thread failed: then ``failure`` is the exception); main() spins
-        #: until then.
+        #: Done when the node should stop (the run with a ``duration`` is over: that much
+        #: simulated time elapsed, or the bicycle stopped for good before; QUITTING; or the
+        #: stepping thread failed: then ``failure`` is the exception); main() spins until then.
         self.finished = Future()
         self.failure = None
         end_ns = (self._loop.clock_ns + ns_from_s(settings['duration'])
                   if settings['duration'] > 0.0 else None)
         self._driver = Driver(self._loop, self._scheduler, SPIN_WAIT, self._lockstep, end_ns,
-                              on_end=self._on_duration)
+                              on_end=self._on_end)
         self._commands.submit = self._driver.submit
         #: ``writing PATH failed after N messages: REASON`` once the recording failed.
         self.recording_error = None
@@ -232,7 +243,8 @@ class BicycleSimNode(Node):
         loop.on_reset = self._publish_fallen
         loop.on_event = self._send_event
         loop.on_diverge = lambda exc: self.get_logger().error(
-            f'{exc}; the bicycle is stopped until reset')
+            f'{exc}; ' + ('the run ends' if self._driver.end_ns is not None
+                          else 'the bicycle is stopped until reset'))
         loop.on_reset_failed = lambda exc: self.get_logger().error(
             f'reset after the fall failed: {exc}')
 
@@ -266,11 +278,18 @@ class BicycleSimNode(Node):
                 log(text)
         return result
 
-    def _on_duration(self):
-        """The stepping thread reached the end of ``duration`` (simulated time)."""
-        self.get_logger().info(
-            f'duration {self._loop.settings["duration"]:g} s of simulated time elapsed, '
-            'stopping')
+    def _on_end(self):
+        """The run with a ``duration`` is over (stepping thread): that much simulated time
+        elapsed, or the bicycle fell (``on_fall: stop``) or diverged before."""
+        loop = self._loop
+        duration = f'duration {loop.settings["duration"]:g} s'
+        if loop.stopped:
+            what = 'diverged' if loop.diverged else 'fell'
+            text = (f'the bicycle {what} at clock {s_from_ns(loop.clock_ns):.3f} s ({duration} '
+                    'of simulated time): stopping')
+        else:
+            text = f'{duration} of simulated time elapsed, stopping'
+        self.get_logger().info(text)
         self.quit()
 
     def quit(self):
@@ -281,11 +300,13 @@ class BicycleSimNode(Node):
     def _on_fall(self, roll):
         loop = self._loop
         action = loop.settings['on_fall']
+        then = ('resetting' if action == 'reset'
+                else 'stopped until reset' if self._driver.end_ns is None
+                else 'the run ends')   # a run with a duration ends at a fall (Driver)
         self.get_logger().warn(   # throttled: with on_fall=reset falls can follow at once
             f'the bicycle fell at t = {loop.sim.time:.3f} s after reset (clock '
             f'{s_from_ns(loop.clock_ns):.3f} s, fall {loop.falls}): {loop.fall_text(roll)}; '
-            f'on_fall={action}' + (': stopped until reset' if action == 'stop'
-                                   else ': resetting'), throttle_duration_sec=_THROTTLE)
+            f'on_fall={action}: {then}', throttle_duration_sec=_THROTTLE)
         self._publish_fallen()
 
     # --------------------------------------------------------------------------------------
