@@ -27,7 +27,9 @@ setup(
     maintainer_email='bicycle_sim@example.org',
     description='Real-time Carvallo-Whipple bicycle simulator for ROS 2',
     license='BSD-3-Clause',
-    tests_require=['pytest'],
+    # colcon test runs pytest for packages that name it here (tests_require is gone from
+    # setuptools; ROS 2 Jazzy's ament_python packages declare the 'test' extra).
+    extras_require={'test': ['pytest']},
     entry_points={
         'console_scripts': [
             'bicycle_sim = bicycle_sim.cli:main',

@@ -11,13 +11,14 @@ directly (its hooks are checked to say exactly that).
 
 import os
 from pathlib import Path
+import re
 import signal
 import subprocess
 import sys
 import time
 from types import SimpleNamespace
 
-from conftest import ros_environment, RosContext, wait_until
+from conftest import ros_environment, RosContext, venv_tool, wait_until
 import pytest
 
 PACKAGE = 'bicycle_sim'
@@ -116,3 +117,32 @@ def test_ros2_run_resolution_starts_publishes_and_stops_on_sigint(ros2_run):
 def test_ros2_run_node_stops_within_a_second_of_sigint(ros2_run):
     assert ros2_run.received, ros2_run.log
     assert ros2_run.elapsed < 1.0, ros2_run.log
+
+
+#: A fast, ROS-free selection of the suite for ``colcon test`` (the package's own tests, run
+#: the way colcon runs any ament_python package's: pytest in the source directory).
+COLCON_TEST_SELECTION = ('test/test_package_xml.py', 'test/test_layouts.py')
+
+
+def test_colcon_test_and_test_result_report_no_failures(install):
+    """``colcon test --packages-select bicycle_sim`` then ``colcon test-result``, as in any
+    workspace: the selection runs, passes, and its JUnit result is found and counted."""
+    base = install.parent
+    colcon = venv_tool('colcon')
+    paths = ['--base-paths', str(base / 'src'), '--build-base', str(base / 'build'),
+             '--install-base', str(install)]
+    res = subprocess.run([colcon, 'test', *paths, '--packages-select', PACKAGE,
+                          '--event-handlers', 'console_direct+', '--pytest-args',
+                          *COLCON_TEST_SELECTION], cwd=base, env=ros_environment(),
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stdout + res.stderr
+    passed = re.search(r'(\d+) passed', res.stdout)
+    assert passed and int(passed.group(1)) >= 10, res.stdout
+    res = subprocess.run([colcon, 'test-result', '--test-result-base', str(base / 'build'),
+                          '--verbose'], cwd=base, capture_output=True, text=True, timeout=60)
+    assert res.returncode == 0, res.stdout + res.stderr
+    summary = re.search(r'Summary: (\d+) tests, (\d+) errors, (\d+) failures, (\d+) skipped',
+                        res.stdout)
+    assert summary, res.stdout
+    tests, errors, failures, _ = map(int, summary.groups())
+    assert tests == int(passed.group(1)) + int(_) and errors == failures == 0, res.stdout
