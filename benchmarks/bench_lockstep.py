@@ -27,6 +27,7 @@ import sys
 import tempfile
 import time
 
+from diagnostic_msgs.msg import DiagnosticArray
 import rclpy
 from rclpy.context import Context
 from rclpy.executors import SingleThreadedExecutor
@@ -66,10 +67,10 @@ def run(duration, lockstep, directory, env):
          '-p', f'record:={directory}/{ns[1:]}.mcap', '-p', f'lockstep:={str(lockstep).lower()}'],
         env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     procs = [node]
-    if lockstep:
+    if lockstep:   # on the node's clock: its watchdog stands while the node is paused
         procs.append(subprocess.Popen(
             [_executable('balance_controller'), '--ros-args', '-r', f'__ns:={ns}',
-             '-p', f'target_speed:={SPEED!r}'],
+             '-p', f'target_speed:={SPEED!r}', '-p', 'use_sim_time:=true'],
             env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     context = Context()
     rclpy.init(context=context, domain_id=DOMAIN_ID,
@@ -78,11 +79,16 @@ def run(duration, lockstep, directory, env):
         probe = rclpy.create_node('bench_lockstep_probe', context=context)
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(probe)
-        answers = []
-        probe.create_subscription(JointState, f'{ns}/joint_command', answers.append, 10)
+        # Ready once the node knows the controller's publisher and holds its answer to the
+        # frozen state (published once, latched; stamp 0): its diagnostics say both.
+        status = {}
+        probe.create_subscription(DiagnosticArray, '/diagnostics', lambda m: status.update(
+            {kv.key: kv.value for s in m.status if s.hardware_id == f'{ns}/bicycle_sim'
+             for kv in s.values}), 10)
         pause = probe.create_client(SetBool, f'{ns}/pause')
-        _spin_until(executor, lambda: pause.service_is_ready()
-                    and (len(answers) > 5 or not lockstep), 120.0)
+        _spin_until(executor, lambda: pause.service_is_ready() and (not lockstep or (
+            'joint_command=1' in status.get('lockstep_publishers', '')
+            and status.get('joint_command_stamp_ns') == '0')), 120.0)
         future = pause.call_async(SetBool.Request(data=False))
         start = time.monotonic()
         _spin_until(executor, future.done, 30.0)
@@ -116,7 +122,10 @@ def round_trip(env, samples=300):
         answered = threading.Event()
         probe.create_subscription(JointState, f'{ns}/joint_command', lambda m: answered.set(),
                                   10)
-        publisher = probe.create_publisher(JointState, f'{ns}/state', 10)
+        from bicycle_sim.interface import topics
+        from bicycle_sim.ros.messages import qos_profile
+        publisher = probe.create_publisher(JointState, f'{ns}/state',   # latched, as the node's
+                                           qos_profile(topics.topic('state').qos))
         executor = SingleThreadedExecutor(context=context)
         executor.add_node(probe)
         thread = threading.Thread(target=executor.spin, daemon=True)

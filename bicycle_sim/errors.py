@@ -64,3 +64,23 @@ class RecordingError(BicycleSimError, RuntimeError):
 
 class RunError(BicycleSimError, ValueError):
     """A file is not a usable run; the message says which file and what is missing."""
+
+
+class MissingDependencyError(BicycleSimError, ImportError):
+    """An optional feature's package is not installed; the message (one line) names the
+    optional group that has it (requirements/<group>.txt, the extra bicycle_sim[<group>])."""
+
+
+#: Import names whose pip package is named otherwise.
+PIP_NAMES = {'foxglove': 'foxglove-sdk'}
+
+
+def missing_dependency(feature, group, exc):
+    """The :class:`MissingDependencyError` of ``feature`` (what needs the package, e.g. ``'the
+    Foxglove view'``), whose import failed with the ImportError ``exc``."""
+    module = (getattr(exc, 'name', None) or '').partition('.')[0]
+    what = PIP_NAMES.get(module, module) or 'a package'
+    return MissingDependencyError(
+        f'{what} is not installed: {feature} needs the optional group {group} '
+        f'(pip install -r requirements/{group}.txt, or pip install -e ".[{group}]", in the '
+        'repository)', name=module or None)

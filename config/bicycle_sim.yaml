@@ -25,7 +25,7 @@
     fall_angle: 0.7853981633974483 # [rad] (pi/4)
     steer_limit: 1.4               # [rad]; |steer| beyond is a fall (constraints singular at pi/2)
     on_fall: stop                  # stop | reset
-    publish_clock: false           # publish /clock (read-only)
+    publish_clock: true            # publish /clock (read-only)
     frame_id: odom                 # (read-only)
     base_frame_id: base_link       # (read-only) the rear frame at the rear wheel centre
     frame_prefix: ''               # prefix of every frame id, e.g. 'bike1/' (read-only)

@@ -1,25 +1,24 @@
 """Draw what a TF + robot-description viewer shows of a recording (the README's figure).
 
-``python docs/tf_figure.py RUN.mcap OUT.png [--times 0,1,2,...]``: composes the recorded /tf
-and /tf_static transforms (nothing from the simulator) into each link's pose in the fixed
-frame and draws the links' URDF visuals (read from the recorded ``robot_description`` with
-yourdfpy, an independent URDF library) at the given times, with the ``base_link`` axes and the
-path of the rear axle: the picture RViz's RobotModel and TF displays or Foxglove's 3D panel
-draw from the same bag.
+``python docs/tf_figure.py RUN.mcap OUT.png [--times 0,1,2,...]`` (or OUT.pdf, OUT.svg):
+composes the recorded /tf and /tf_static transforms (nothing from the simulator) into each
+link's pose in the fixed frame and draws the links' URDF visuals (read from the recorded
+``robot_description`` with yourdfpy, an independent URDF library) at the given times, with the
+``base_link`` axes and the path of the rear axle: the picture RViz's RobotModel and TF displays
+or Foxglove's 3D panel draw from the same bag.
 """
 
 import argparse
 import io
 import sys
 
-import matplotlib
-matplotlib.use('Agg')
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import yourdfpy  # noqa: E402
+import mpl_toolkits.mplot3d  # noqa: F401 (the 3d projection)
+import numpy as np
+import yourdfpy
 
-from bicycle_sim.interface import conventions as rc  # noqa: E402
-from bicycle_sim.recording import read_mcap  # noqa: E402
+from bicycle_sim.dynamics import plotting
+from bicycle_sim.interface import conventions as rc
+from bicycle_sim.recording import read_mcap
 
 
 def _matrix(transform):
@@ -103,7 +102,8 @@ def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument('run')
     parser.add_argument('output')
-    parser.add_argument('--times', default='0,1,2,3,4,5,6', help='seconds, comma separated')
+    parser.add_argument('--times', default='0,1.5,3,4.5,6,7',
+                        help='seconds, comma separated (0,1.5,3,4.5,6,7: the README figure)')
     args = parser.parse_args(argv)
     contents = read_mcap(args.run)
     by_topic = {}
@@ -118,10 +118,16 @@ def main(argv=None):
               for m in by_topic['tf_static'] for tr in m.message.transforms}
     tf = by_topic['tf']
     root = tf[0].message.transforms[0].header.frame_id
-    times = [float(t) for t in args.times.split(',')]
     path = np.array([_matrix(m.message.transforms[0])[:3, 3] for m in tf])
 
-    fig = plt.figure(figsize=(12, 5.5))
+    with plotting.style():
+        return _figure(args, tf, static, lines, root, path)
+
+
+def _figure(args, tf, static, lines, root, path):
+    """Draw and write the figure (inside the plotting style)."""
+    times = [float(t) for t in args.times.split(',')]
+    fig = plotting.figure(12, 5.5, layout=None)
     close = fig.add_subplot(1, 2, 1, projection='3d')
     wide = fig.add_subplot(1, 2, 2, projection='3d')
     wide.plot(path[:, 0], path[:, 1], 0 * path[:, 2], color='0.6', lw=1,
@@ -153,8 +159,7 @@ def main(argv=None):
         ax.set_zlabel('z [m]')
     close.view_init(elev=15, azim=-125)
     wide.view_init(elev=35, azim=-70)
-    fig.tight_layout()
-    fig.savefig(args.output, dpi=110)
+    plotting.save(fig, args.output)
     return 0
 
 

@@ -10,6 +10,15 @@ With ``namespace:=bike1`` every topic and service of the node is under ``/bike1`
 ``frame_prefix`` is given, every frame is prefixed ``bike1/`` (``/tf`` is global: two bicycles
 need different frame prefixes).  The node ends the launch when it ends (``duration`` of
 simulated time elapsed, or a fall that ends a run with a duration).
+
+The node publishes ``/clock`` (``publish_clock``, true by default) and stamps everything with
+the simulation time: start the nodes that consume its topics with ``use_sim_time:=true``
+(tf2 lookups at now(), message filters, RViz, the balance controller's watchdog), as the
+demo launch does; ``publish_clock:=false`` leaves a consumer on wall time with stamps from
+1970.  Each bicycle node is a simulator with a clock of its own: with a ``namespace`` its
+``/clock`` is remapped to ``/NAMESPACE/clock`` (two bicycles on one /clock would make every
+consumer's time jump between them); start that bicycle's consumers with the same remapping
+(``-r /clock:=/bike1/clock``).
 """
 
 import os
@@ -52,6 +61,13 @@ def _typed(name, text):
         raise ValueError(f'launch argument {name}:={text!r}: expected {allowed}') from None
 
 
+def clock_remapping(namespace):
+    """The remapping of /clock for the nodes of a bicycle in ``namespace``: each bicycle node
+    is a simulator with a clock of its own, so in a namespace its /clock is ``/NS/clock``
+    (its consumers remap /clock the same way; none without a namespace)."""
+    return [('/clock', f'/{namespace}/clock')] if namespace else []
+
+
 def _node(context):
     namespace = LaunchConfiguration('namespace').perform(context).strip('/')
     prefix = LaunchConfiguration('frame_prefix').perform(context)
@@ -62,6 +78,7 @@ def _node(context):
     overrides['frame_prefix'] = ParameterValue(prefix, value_type=str)
     node = Node(package='bicycle_sim', executable='bicycle_sim_node', name='bicycle_sim',
                 namespace=namespace, output='screen', emulate_tty=True,
+                remappings=clock_remapping(namespace),
                 parameters=[LaunchConfiguration('params_file').perform(context), overrides],
                 arguments=['--ros-args', '--log-level',
                            LaunchConfiguration('log_level').perform(context)])

@@ -2,15 +2,20 @@
 
 What ``make run CONTROLLER=1`` does, the ROS way: the simulator (``bicycle_sim.launch.py``)
 started paused, the ``balance_controller`` holding ``speed``, and ``resume_when_controlled``,
-which resumes the simulator as soon as the controller answers its state messages (no fixed
-sleep: DDS discovery takes as long as it takes, and the ride is controlled from its first
-step).  If the controller does not answer within ``timeout`` seconds the launch ends with that
-reason.  ``rviz:=true`` also starts rviz2 with ``config/bicycle_sim.rviz`` on simulation time
-where rviz2 is installed (where it is not, the demo says so and runs without it).
+which resumes the simulator as soon as the controller answers the state it stands at (no
+fixed sleep: DDS discovery takes as long as it takes, and the ride is controlled from its
+first step).  If the controller does not answer within ``timeout`` seconds the launch ends
+with that reason.  ``rviz:=true`` also starts rviz2 with ``config/bicycle_sim.rviz`` where
+rviz2 is installed (where it is not, the demo says so and runs without it).
 
-The simulator publishes ``/clock`` here, so that RViz and any other node started with
-``use_sim_time:=true`` follow its time.  The launch ends when the simulator ends
-(``duration`` of simulated time, or a fall that ends a run with a duration) or on Ctrl-C.
+The simulator publishes ``/clock`` (its default), and the nodes started here that count time
+run on it (``use_sim_time: true``): the controller, whose watchdog then stands still while the
+simulation is paused, and RViz.  ``resume_when_controlled`` stays on wall time: it waits
+while the simulation clock stands.  Start any other node with ``use_sim_time:=true`` too (in
+a ``namespace`` also with ``-r /clock:=/NAMESPACE/clock``: bicycle_sim.launch.py remaps the
+simulator's clock there, as here the controller's and RViz's).  The launch ends when the
+simulator ends (``duration`` of simulated time, or a fall that ends a run with a duration)
+or on Ctrl-C.
 """
 
 import os
@@ -54,9 +59,11 @@ def _processes(context):
     namespace = config('namespace').perform(context).strip('/')
     bicycle = ParameterValue(config('bicycle').perform(context), value_type=str)
     speed = float(config('speed').perform(context))
+    clock = [('/clock', f'/{namespace}/clock')] if namespace else []   # its simulator's
     controller = Node(package='bicycle_sim', executable='balance_controller',
-                      namespace=namespace, output='screen', emulate_tty=True,
-                      parameters=[{'target_speed': speed, 'bicycle': bicycle}])
+                      namespace=namespace, output='screen', emulate_tty=True, remappings=clock,
+                      parameters=[{'target_speed': speed, 'bicycle': bicycle,
+                                   'use_sim_time': True}])
     resumer = Node(package='bicycle_sim', executable='resume_when_controlled',
                    namespace=namespace, output='screen', emulate_tty=True,
                    parameters=[{'timeout': float(config('timeout').perform(context))}])
@@ -68,7 +75,7 @@ def _processes(context):
             actions.append(Node(package='rviz2', executable='rviz2', output='screen',
                                 arguments=['-d', os.path.join(share, 'config',
                                                               'bicycle_sim.rviz')],
-                                parameters=[{'use_sim_time': True}]))
+                                parameters=[{'use_sim_time': True}], remappings=clock))
             if namespace:
                 actions.append(LogInfo(msg='rviz: config/bicycle_sim.rviz names the topics and '
                                        'frames of a bicycle without a namespace; for '

@@ -250,9 +250,10 @@ class Probe(RosContext):
         topics = probe_topics()
         self.messages = {topic: [] for topic in topics}
         for topic, kind in topics.items():
-            self.node.create_subscription(
-                kind, self._name(topic),
-                lambda msg, topic=topic: self._record(topic, msg), QoSProfile(depth=100))
+            self.node.create_subscription(   # state: latched (a paused node's frozen state)
+                kind, self._name(topic), lambda msg, topic=topic: self._record(topic, msg),
+                QoSProfile(depth=100, durability=DurabilityPolicy.TRANSIENT_LOCAL
+                           if topic == 'state' else DurabilityPolicy.VOLATILE))
         self.fallen = []
         self.node.create_subscription(
             Bool, self._name('fallen'), lambda msg: self._record_fallen(msg),
@@ -263,6 +264,7 @@ class Probe(RosContext):
         self.reset_client = self.node.create_client(Trigger, self._name('reset'))
         self.pause_client = self.node.create_client(SetBool, self._name('pause'))
         self.params = AsyncParameterClient(self.node, self._name('bicycle_sim'))
+        self._entity_client = None
 
     def _name(self, name):
         return name if name.startswith('/') or not self.ns else f'{self.ns}/{name}'
@@ -346,17 +348,28 @@ class Probe(RosContext):
         from std_msgs.msg import Float64
         self.commands[name].publish(Float64(data=float(value)))
 
-    def delivered(self, name, timeout=5.0):
-        """Wait until the node has acknowledged every command published on ``name``.
+    def acceleration(self):
+        """The node's entity acceleration now (linear and angular, 6 numbers): that of the
+        state with the torque commands in effect (simulation_interfaces GetEntityState)."""
+        from simulation_interfaces.srv import GetEntityState
+        if self._entity_client is None:
+            self._entity_client = self.node.create_client(GetEntityState,
+                                                          self._name('get_entity_state'))
+            assert self._entity_client.wait_for_service(timeout_sec=30.0)
+        state = self.result(self._entity_client.call_async(
+            GetEntityState.Request(entity='bicycle'))).state
+        a = state.acceleration
+        return (a.linear.x, a.linear.y, a.linear.z, a.angular.x, a.angular.y, a.angular.z)
 
-        Polled in short waits: ``wait_for_all_acked`` holds the GIL while it waits (Fast DDS
-        acknowledges at its heartbeat, up to about 3 s), which would stop this probe's
-        executor from taking its messages, and the node's publishers keep only the last 10.
-        """
-        from rclpy.duration import Duration
-        publisher = self.commands[name]
-        wait_until(lambda: publisher.wait_for_all_acked(Duration(nanoseconds=2_000_000)),
-                   timeout, f'the {name} commands to be acknowledged')
+    def publish_taken(self, name, value, timeout=10.0):
+        """While nothing moves (paused), publish a command that changes the torque in effect
+        and wait until the node has taken it: its entity acceleration changes (nothing else
+        does then, and the command subscriptions are best effort: no message is
+        acknowledged)."""
+        before = self.acceleration()
+        self.publish(name, value)
+        wait_until(lambda: self.acceleration() != before, timeout,
+                   f'the {name} command {value!r} to be taken')
 
     def fresh_state(self, after_clock=None, timeout=5.0):
         """Wait for a state message published after now (and stamped >= after_clock)."""

@@ -2,11 +2,13 @@
 
 Each scenario runs in its own namespace on this test run's ROS domain (conftest.py), with
 discovery limited to localhost.  The simulator runs at ``REAL_TIME_FACTOR`` times real time
-(the controller needs no clock: it reacts to every ``state`` message and integrates with their
-stamps).  Controlled runs: start both nodes, pause the simulator, wait until the controller
-answers, reset the simulator to its initial conditions (its clock continues, so t = 0 is the
-stamp at the reset), resume and record ``state`` for 30 s of simulation time.  Uncontrolled
-runs: the simulator alone, as fast as possible, until ``fallen``.
+(the control law needs no clock: it reacts to every ``state`` message and integrates with
+their stamps; its watchdog runs on the simulator's clock, ``use_sim_time``, remapped to the
+scenario's ``<namespace>/clock`` as bicycle_sim.launch.py does).  Controlled runs: start the
+simulator paused and the controller, resume the simulator the demo's way
+(:mod:`bicycle_sim.ros.starter`: once the controller answers the frozen state, published once
+and latched) and record ``state`` for 30 s of simulation time from the initial conditions at
+clock 0.  Uncontrolled runs: the simulator alone, as fast as possible, until ``fallen``.
 
 Bounds (issue 5): |roll| < 5 deg for t >= 5 s and |speed - target| < 0.1 m/s for t >= 10 s of
 the 30 s run; without the controller the bicycle falls (|roll| > fall_angle = 45 deg) in 30 s.
@@ -20,7 +22,7 @@ import sys
 import threading
 import time
 
-from conftest import call_idempotent, ros_environment
+from conftest import call_idempotent, ros_domain_id, ros_environment
 import pytest
 
 rclpy = pytest.importorskip('rclpy')
@@ -54,7 +56,8 @@ class Recorder:
         latched = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE,
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         self.subscriptions = [
-            node.create_subscription(JointState, f'{namespace}/state', self._on_state, 100),
+            node.create_subscription(JointState, f'{namespace}/state', self._on_state,
+                                     QoSProfile(depth=100, durability=latched.durability)),
             node.create_subscription(Bool, f'{namespace}/fallen', self._on_fallen, latched),
             node.create_subscription(JointState, f'{namespace}/joint_command',
                                      self._on_command, 100),
@@ -112,7 +115,8 @@ class Processes:
         self.children = []
 
     def start(self, name, module, namespace, **parameters):
-        args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={namespace}']
+        args = [sys.executable, '-m', module, '--ros-args', '-r', f'__ns:={namespace}',
+                '-r', f'/clock:={namespace}/clock']   # a clock per simulator
         for key, value in parameters.items():
             args += ['-p', f'{key}:={value}']
         env = ros_environment()
@@ -151,6 +155,31 @@ def poll(condition, timeout, lock):
         time.sleep(0.02)
 
 
+def resume_when_controlled(namespace, timeout=STARTUP_TIMEOUT):
+    """Run the demo's resume_when_controlled in ``namespace`` (its own context); True once it
+    resumed the simulator."""
+    from rclpy.context import Context
+    from rclpy.signals import SignalHandlerOptions
+
+    from bicycle_sim.ros import starter
+    context = Context()
+    saved = os.environ.get('ROS_AUTOMATIC_DISCOVERY_RANGE')
+    os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = 'LOCALHOST'
+    try:
+        rclpy.init(context=context, domain_id=ros_domain_id(),
+                   signal_handler_options=SignalHandlerOptions.NO,
+                   args=['--ros-args', '-r', f'__ns:={namespace}', '-p', f'timeout:={timeout!r}'])
+    finally:
+        if saved is None:
+            os.environ.pop('ROS_AUTOMATIC_DISCOVERY_RANGE', None)
+        else:
+            os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE'] = saved
+    try:
+        return starter.resume_when_controlled(context)
+    finally:
+        rclpy.try_shutdown(context=context)
+
+
 def _namespace(kind, speed):
     return f'/e2e_{os.getpid()}_{kind}_{int(round(10 * speed))}'
 
@@ -162,30 +191,15 @@ def test_controller_keeps_the_bicycle_upright_over_dds(ros_node, tmp_path, speed
     processes = Processes(tmp_path)
     try:
         processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
-                        initial_roll_rate=0.5, real_time_factor=REAL_TIME_FACTOR)
+                        initial_roll_rate=0.5, real_time_factor=REAL_TIME_FACTOR,
+                        start_paused='true')
         processes.start('balance_controller', 'bicycle_sim.ros.controller_node', namespace,
-                        target_speed=speed)
-        assert recorder.call(recorder.pause, SetBool.Request(data=True)).success
-        # The controller answers the (frozen) state messages.
-        recorder.wait_for(lambda: len(recorder.steer_commands) >= 10, STARTUP_TIMEOUT,
-                          'joint_command answers from the controller')
-        with recorder.lock:
-            start = len(recorder.samples)
-        assert recorder.call(recorder.reset, Trigger.Request()).success
-
-        def reset_seen():
-            return any(abs(s[1]) < 1e-12 and abs(s[3] - 0.5) < 1e-12
-                       for s in recorder.samples[start:])
-
-        # Paused after the reset: the initial conditions, the stamp frozen at the reset time.
-        recorder.wait_for(reset_seen, 5.0, 'the initial state after the reset')
-        recorder.wait_for(lambda: recorder.fallen is False, 5.0, 'fallen = false')
-        with recorder.lock:
-            start = len(recorder.samples)
-            t0 = recorder.samples[-1][0]
-        assert recorder.call(recorder.pause, SetBool.Request(data=False)).success
-        recorder.wait_for(lambda: recorder.samples[-1][0] >= t0 + RUN or recorder.fallen,
-                          RUN / REAL_TIME_FACTOR * 3 + 10, f'{RUN} s of simulation')
+                        target_speed=speed, use_sim_time='true')
+        start, t0 = 0, 0.0   # the initial conditions at clock 0
+        assert resume_when_controlled(namespace), processes.logs()
+        recorder.wait_for(lambda: recorder.samples and recorder.samples[-1][0] >= t0 + RUN
+                          or recorder.fallen, RUN / REAL_TIME_FACTOR * 3 + 10,
+                          f'{RUN} s of simulation')
         with recorder.lock:
             samples = [s for s in recorder.samples[start:] if s[0] >= t0]
             fallen = recorder.fallen
@@ -214,12 +228,15 @@ def test_without_the_controller_the_bicycle_falls(ros_node, tmp_path, speed):
         processes.start('bicycle_sim', 'bicycle_sim.ros.node', namespace, initial_speed=speed,
                         initial_roll_rate=0.5, real_time_factor=0.0)
         recorder.wait_for(lambda: recorder.fallen, STARTUP_TIMEOUT + RUN, 'fallen = true')
-        # After the fall the simulator stops and keeps publishing the frozen state (messages
-        # from before the fall may still be queued here: wait for three with one stamp).
-        recorder.wait_for(lambda: len({s[0] for s in recorder.samples[-3:]}) == 1
-                          and len(recorder.samples) >= 3, 5.0, 'frozen state')
+        # After the fall the simulator stops; the state at the fall is its last (messages from
+        # before the fall may still be queued here: wait until none has come for 0.5 s).
+        seen = []
+        recorder.wait_for(lambda: seen.append((time.monotonic(), len(recorder.samples)))
+                          or (len(seen) > 25 and seen[-25][1] == seen[-1][1]), 10.0,
+                          'the states to stop')
         with recorder.lock:
             stamp, roll, _, _, steer = recorder.samples[-1]
+            assert len({s[0] for s in recorder.samples}) == len(recorder.samples)   # once each
     finally:
         processes.stop()
         recorder.close()
@@ -241,7 +258,12 @@ def test_controller_publishes_zero_torques_when_the_state_stops(ros_node, tmp_pa
     namespace = _namespace('timeout', 0.0)
     recorder = Recorder(ros_node, namespace)
     rear = recorder.rear_commands
-    publisher = ros_node.create_publisher(JointState, f'{namespace}/state', 10)
+    # The state's QoS (latched: the controller subscribes transient local, to get the frozen
+    # state of a paused simulator, and a volatile publisher would not match it).
+    from bicycle_sim.interface import topics
+    from bicycle_sim.ros.messages import qos_profile
+    publisher = ros_node.create_publisher(JointState, f'{namespace}/state',
+                                          qos_profile(topics.topic('state').qos))
     processes = Processes(tmp_path)
     try:
         processes.start('balance_controller', 'bicycle_sim.ros.controller_node', namespace,

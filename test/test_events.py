@@ -199,8 +199,9 @@ def test_json_output_of_analyze_replay_and_eig_is_strict(tmp_path, monkeypatch, 
     headless.simulate_to_mcap(path, 0.5, {}, progress=False)
     real = analysis.summarize
     monkeypatch.setattr(analysis, 'summarize',
-                        lambda run: dict(real(run), energy_relative_change=math.nan,
-                                         distance_m=math.inf))
+                        lambda run, signs='rep103': dict(real(run, signs),
+                                                         energy_relative_change=math.nan,
+                                                         distance_m=math.inf))
     assert cli.main(['analyze', str(path), '--json']) == 0
     summary = _strict_json(capsys.readouterr().out)
     assert summary['energy_relative_change'] is None and summary['distance_m'] is None
@@ -301,13 +302,10 @@ def _node_run(path, node_process, probe):
         wait_steer(0.5)
         run_for(0.3)
         paused_at = bike.pause(True)
-        bike.publish('roll_torque', 3.0)               # at the frozen clock...
-        bike.delivered('roll_torque')
+        bike.publish_taken('roll_torque', 3.0)         # at the frozen clock...
         bike.set_ok(command_timeout=0.1)               # live change 2
         bike.reset()                                   # reset 2, paused: clears the roll
-        bike.publish('steer_torque', -1.0)             # after the reset, at the same clock
-        bike.delivered('steer_torque')
-        bike.wait_for_messages('state', 3)             # frozen states after the reset
+        bike.publish_taken('steer_torque', -1.0)       # after the reset, at the same clock
         bike.pause(False)
         run_for(0.5)
     finally:
@@ -368,9 +366,10 @@ def test_node_started_paused_waits_for_the_pause_service(tmp_path, node_process,
     bike = probe()
     try:
         bike.wait_ready()
-        # The state keeps coming, at the clock 0 of the initial conditions.
-        bike.wait_for(lambda: len(bike.messages['state']) >= 20, 10.0, '20 states')
-        assert {stamp(m) for _, m in bike.messages['state']} == {0.0}
+        # The state at the clock 0 of the initial conditions, once (latched: the probe came
+        # later), and no other while paused (no stamp twice).
+        time.sleep(1.0)
+        assert [stamp(m) for _, m in bike.messages['state']] == [0.0]
         assert bike.pause(False) == 0.0
         bike.wait_for(lambda: stamp(bike.latest('state')) >= 0.2, 10.0, 'the clock to run')
     finally:

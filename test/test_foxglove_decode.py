@@ -199,22 +199,26 @@ def test_headless_recording_with_resets_decodes_exactly(node, tmp_path):
     simulate_to_mcap(path, 0.5, {'on_fall': 'reset', 'fall_angle': 0.05}, progress=False)
     js = check_decodes_exactly(node, path)
     events = [json.loads(data) for data in _values(js, '/events', 'data')]
-    assert len(events) >= 2 and {e['event'] for e in events} == {'reset'}
-    assert _values(js, '/fallen', 'data') == [False] + [True, False] * len(events)
+    resets = [e for e in events if e['event'] == 'reset']   # each after a 'fall' (its reason)
+    assert len(resets) >= 2 and {e['event'] for e in events} == {'fall', 'reset'}
+    assert [e['reason'] for e in events if e['event'] == 'fall'] == ['roll'] * len(resets)
+    assert _values(js, '/fallen', 'data') == [False] + [True, False] * len(resets)
 
 
 def test_node_recording_decodes_exactly(node, tmp_path, node_process):
     pytest.importorskip('rclpy')
     path = tmp_path / 'node.mcap'
-    proc = node_process(('record', str(path)), ('duration', 2.0), ('publish_clock', 'true'))
+    proc = node_process(('record', str(path)), ('duration', 2.0))
     code = proc.proc.wait(120.0)
     assert code == 0, proc.log()
     js = check_decodes_exactly(node, path)
     topics = {m['topic'] for m in js}
-    assert {'/joint_states', '/state', '/pose', '/odom', '/markers', '/clock',
+    assert {'/joint_states', '/state', '/pose', '/odom', '/markers',
             '/diagnostics'} <= topics, topics
-    clocks = [m['message']['clock'] for m in js if m['topic'] == '/clock']
-    assert clocks[-1]['sec'] * 10 ** 9 + clocks[-1]['nanosec'] > 0
+    # /clock is published, not recorded: the log times are the clock (ros2 bag play --clock)
+    assert '/clock' not in topics
+    covariance = [m['message']['pose']['covariance'] for m in js if m['topic'] == '/odom'][-1]
+    assert [covariance[i] for i in range(0, 36, 7)] == [1e-9] * 6   # exact, not unknown
 
 
 def test_the_old_schema_layout_does_not_decode(node, tmp_path, monkeypatch):

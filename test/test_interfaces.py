@@ -40,12 +40,20 @@ BUILD_RAW_SOURCE = 'toplevel_type_raw_source of a committed simulation_interface
 ROS1_GEOMETRY2 = ('ros/geometry2 tf2_msgs/msg/TF2Error.msg '
                   '(ROS 1 md5 bc6848fd6fd750c92e38575618a4917d)')
 NOT_STORED = 'upstream file not in the stored sources'
+RCL_INTERFACES = ('ros2/rcl_interfaces', 'Jazzy 2.0.2, commit 003987e (the copy beside the ROS 2 '
+                  'command-line sources used by the tests; launch_ros imports it)')
 
 #: vendored file -> ((source, where), sha256 of the upstream text).  The ros2/geometry2 copies in
 #: the stored sources are from 2019 (TF2Error there still says NO_ERRORS); Jazzy's constants
 #: (NO_ERROR ... TRANSFORM_ERROR) agree with rosbags' ros2_jazzy typestore.  Constants and
 #: comments do not enter the type hash; the fields are checked by the hash tests below.
 UPSTREAM = {
+    'composition_interfaces/srv/ListNodes.srv': (
+        RCL_INTERFACES, '7b01c631b25d12e91315098748bb526f19101c70041613704ac8f09b7482db63'),
+    'composition_interfaces/srv/LoadNode.srv': (
+        RCL_INTERFACES, 'db83f2776f37bf2cbe94ba8d3e8fefb0bca5b3edaa978e2b151c16f41bb47f11'),
+    'composition_interfaces/srv/UnloadNode.srv': (
+        RCL_INTERFACES, '6b6106bb2ba8ec9c8fd3812ab57a57775da388d12754bc6b266e1a883618f4d9'),
     'tf2_msgs/msg/TFMessage.msg': (
         (NOT_STORED, 'field line fixed by the TFMessage type hash'),
         'f3fca610a59b31ee4c7b740522ecdd0fd8c76002170088111409e4df513f1dfc'),

@@ -138,7 +138,7 @@ def test_demo_rides_at_2_m_s_and_sigint_ends_every_process_cleanly(colcon_instal
     text = log_path.read_text()
     assert code == 0, text
     assert elapsed < 5.0, text
-    assert 'resumed the simulator after' in text, text
+    assert 'resumed the simulator: the controller answered the state' in text, text
     for process in ('resume_when_controlled-3', 'bicycle_sim_node-1', 'balance_controller-2'):
         assert re.search(rf'\[{process}\]: process has finished cleanly', text), text
     assert 'Traceback' not in text and 'exit code' not in text, text

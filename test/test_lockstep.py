@@ -31,7 +31,7 @@ def _lockstep_run(directory, sensors=False):
     """One recorded lockstep run of node + controller (on the simulated sensors with
     ``sensors``); returns (the recording's path, the node's log)."""
     from diagnostic_msgs.msg import DiagnosticArray
-    from sensor_msgs.msg import JointState
+    from simulation_interfaces.srv import GetEntityState
     from std_srvs.srv import SetBool
     ns = f'/lockstep_{next(_runs)}'
     path = directory / f'{ns[1:]}.mcap'
@@ -41,28 +41,27 @@ def _lockstep_run(directory, sensors=False):
                        *((('sensors', True), ('lockstep_timeout', 0.3)) if sensors else ()),
                        ros_args=('-r', f'__ns:={ns}'))
     log = open(directory / f'{ns[1:]}_controller.log', 'wb')
-    controller = subprocess.Popen(
+    controller = subprocess.Popen(   # on simulation time: no watchdog while paused
         [sys.executable, '-m', 'bicycle_sim.ros.controller_node', '--ros-args', '-r',
-         f'__ns:={ns}', '-p', f'target_speed:={SPEED!r}',
+         f'__ns:={ns}', '-p', f'target_speed:={SPEED!r}', '-p', 'use_sim_time:=true',
          *(('-p', 'input:=sensors') if sensors else ())],
         env=ros_environment(), stdout=log, stderr=subprocess.STDOUT)
     probe = RosContext('lockstep_probe')
     try:
-        answers, waited = [], []   # waited: whom the node's lockstep waits for (diagnostics)
-        probe.node.create_subscription(
-            JointState, f'{ns}/joint_command',
-            lambda m: any(m.effort) and answers.append(tuple(m.effort)), 10)
+        waited = []   # whom the node's lockstep waits for (its diagnostics)
         probe.node.create_subscription(DiagnosticArray, '/diagnostics', lambda m: waited.extend(
             kv.value for status in m.status if status.hardware_id == f'{ns}/bicycle_sim'
             for kv in status.values if kv.key == 'lockstep_publishers'), 10)
         pause = probe.node.create_client(SetBool, f'{ns}/pause')
+        entity = probe.node.create_client(GetEntityState, f'{ns}/get_entity_state')
         # Resume once the node itself knows the controller's publisher (its graph, not the
         # probe's: DDS discovery reaches the two at different times; lockstep waits only for
-        # the publishers it knows) and the state controller answers the frozen states (the
-        # sensor one has no reading to answer yet).
+        # the publishers it knows) and has taken the state controller's answer to the frozen
+        # state (published once, latched; the sensor one has no reading to answer yet): its
+        # acceleration is no longer the torque-free one.
         wait_until(lambda: pause.service_is_ready() and 'joint_command=1' in waited
-                   and (sensors or len(answers) > 5), 60.0,
-                   'the paused node knowing the controller')
+                   and (sensors or _answered(entity)), 60.0,
+                   'the paused node knowing the controller', interval=0.1)
         assert call_idempotent(pause, SetBool.Request(data=False)).success
         code = node.proc.wait(120.0)
         assert code == 0, node.log()
@@ -77,6 +76,26 @@ def _lockstep_run(directory, sensors=False):
     return path, text
 
 
+def _answered(client):
+    """True once the paused node's entity acceleration is not the torque-free one at the
+    initial conditions: it has taken a command (the controller's answer)."""
+    from simulation_interfaces.srv import GetEntityState
+    from bicycle_sim.interface.entity_state import base_acceleration
+    if not client.service_is_ready():
+        return False
+    future = client.call_async(GetEntityState.Request(entity='bicycle'))
+    wait_until(future.done, 10.0, 'the entity state')
+    a = future.result().state.acceleration
+    sim = Simulator()
+    sim.reset(**rc.initial_conditions_to_moore(**{
+        name: dict(st.defaults(), initial_speed=SPEED)['initial_' + name]
+        for name in st.INITIAL}))
+    free = np.concatenate(base_acceleration(sim.q, sim.u, sim.accelerations(),
+                                            sim.parameters['rr']))
+    got = np.array([a.linear.x, a.linear.y, a.linear.z, a.angular.x, a.angular.y, a.angular.z])
+    return np.max(np.abs(got - free)) > 1e-6
+
+
 @pytest.fixture(scope='module')
 def runs(tmp_path_factory):
     directory = tmp_path_factory.mktemp('lockstep')
@@ -84,8 +103,8 @@ def runs(tmp_path_factory):
 
 
 def _resumed(run):
-    """Index of the last sample before the run resumed (the paused ones repeat it: how many
-    depends on wall time, the rest must not)."""
+    """Index of the last sample before the run resumed (the frozen state, published once:
+    no stamp twice)."""
     return int(np.flatnonzero(run.time_ns == run.time_ns[0])[-1])
 
 
@@ -110,7 +129,7 @@ def test_lockstep_equals_the_in_process_closed_loop(runs):
                                         target_speed=SPEED))
     reference = simulate_closed_loop(sim, controller, DURATION, control_period=0.01)
     assert not reference['fell']
-    # The run's states after resuming (the paused ones repeat the initial state).
+    # The run's states from the resume on (the first: the frozen initial state).
     start = _resumed(run)
     roll, steer = run.q[start:, ROLL], run.q[start:, STEER]
     n = len(reference['roll'])

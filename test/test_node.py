@@ -274,8 +274,7 @@ def test_steer_torque_pulse_response_matches_the_core(bike, core, restore):
     """
     cmd, pulse = 2.0, 0.1
     t_clock0 = bike.restart(initial_roll_rate=0.0, command_timeout=pulse)
-    bike.publish('steer_torque', cmd)
-    bike.delivered('steer_torque')       # received (reliable) before the bicycle runs
+    bike.publish_taken('steer_torque', cmd)   # received before the bicycle runs
     t_start = time.monotonic()
     bike.pause(False)
     wait_for_steps(bike, t_start, t_clock0, 1200)
@@ -340,7 +339,6 @@ def test_nan_and_infinite_torques_are_dropped(bike, restore):
     bike.wait_for(lambda: bike.latest('joint_states').effort[1] == 1.5, 5.0, 'effort 1.5')
     for bad in (math.nan, math.inf, -math.inf):
         bike.publish('steer_torque', bad)
-    bike.delivered('steer_torque')
     bike.wait_for(lambda: 'non-finite steer_torque' in bike.process.log(), 5.0,
                   'the non-finite commands in the log')
     samples = bike.wait_for_messages('joint_states', 20)
@@ -395,48 +393,46 @@ def test_reset_and_pause_services(bike, restore):
     bike.reset()
     msg = bike.fresh_state()
     clock0 = stamp(msg)
-    # Reset: back to the initial conditions (ROS signs), the clock does not go back.
+    # Reset while paused: back to the initial conditions (ROS signs), the clock does not go
+    # back.  The state at that clock was sent already: the reset state comes with the next
+    # step (no stamp twice), here one publication period after resuming.
     frozen = bike.pause(True)
+    t_reset = time.monotonic()
     bike.reset()
-    m = bike.wait_for(lambda: reset_state(bike, (3.0, 1.0, -0.5)), 5.0, 'the reset state')
-    assert stamp(m) == pytest.approx(frozen, abs=1e-6) and stamp(m) >= clock0
-    named = dict(zip(m.name, m.position))
-    assert (named['x'], named['y'], named['yaw']) == pytest.approx((3.0, 1.0, -0.5), abs=1e-12)
-    # Paused: messages keep coming (test_paused_node_publishes_at_the_publication_rate: at
-    # the publication rate), with a frozen stamp and state.
-    samples = bike.wait_for_messages('state', round(PUBLISH / 2))
-    assert {stamp(s) for _, s in samples} == {stamp(m)}
-    assert all(list(s.position) == list(m.position) for _, s in samples)
-    # Resumed: it moves on from there.
     bike.pause(False)
+    m = bike.wait_for(lambda: next((s for _, s in bike.since('state', t_reset)
+                                    if stamp(s) > frozen + 1e-9), None),
+                      5.0, 'the state after resuming')
+    dt = stamp(m) - frozen   # to the next publication tick: at most a period
+    assert 0.0 < dt <= 1.0 / PUBLISH + 1e-6 and stamp(m) > clock0
+    named = dict(zip(m.name, m.position))
+    # dt on at 4.6 m/s, heading -0.5 rad: from the initial conditions, not the old state
+    assert (named['x'], named['y'], named['yaw']) == pytest.approx(
+        (3.0 + 4.6 * dt * math.cos(-0.5), 1.0 + 4.6 * dt * math.sin(-0.5), -0.5), abs=2e-3)
+    assert not [s for _, s in bike.since('state', t_reset) if stamp(s) == frozen]
+    # Resumed: it moves on from there.
     later = bike.wait_for(
         lambda: (lambda s: s if stamp(s) > stamp(m) + 0.2 else None)(bike.latest('state')),
         5.0, 'the clock to move on after resuming')
     assert dict(zip(later.name, later.position))['x'] > 3.0
 
 
-def reset_state(probe, xy_yaw):
-    """The latest state if its x, y, yaw are ``xy_yaw`` (to 1e-9), else None."""
-    m = probe.latest('state')
-    named = dict(zip(m.name, m.position))
-    if all(abs(named[k] - v) < 1e-9 for k, v in zip(('x', 'y', 'yaw'), xy_yaw)):
-        return m
-    return None
-
-
-@pytest.mark.timing
-def test_paused_node_publishes_at_the_publication_rate(bike, restore):
-    """Paused, the node publishes its frozen state at publish_rate_hz (wall clock): the median
-    interval between arrivals over 2 s is 1 / publish_rate_hz to 10 % (a median, so that one
-    stall of the shared machine, followed by a burst, does not decide it; a stall dropped 24
-    of 100 messages of a 1 s count in one CI run), and no more than half of them are missing."""
-    bike.pause(True)
-    bike.fresh_state()
+def test_a_paused_node_sends_its_heartbeat_but_no_stamp_again(bike, restore):
+    """Paused, the state topics and /clock stay silent (their stamps were sent: the frozen
+    state is published once, test_sim_time.py); /diagnostics, the heartbeat, goes on at 1 Hz
+    of wall time saying 'paused', stamped with the frozen clock."""
+    frozen = bike.pause(True)
+    bike.wait_for(lambda: any(stamp(m) == pytest.approx(frozen, abs=1e-6) for _, m in
+                              bike.since('state', time.monotonic() - 5.0)), 5.0,
+                  'the frozen state')
     t0 = time.monotonic()
-    bike.wait_past('state', t0 + 2.0)
-    arrivals = [t for t, _ in bike.since('state', t0) if t < t0 + 2.0]
-    assert np.median(np.diff(arrivals)) == pytest.approx(1.0 / PUBLISH, rel=0.1)
-    assert 0.5 * 2.0 * PUBLISH <= len(arrivals) <= 1.1 * 2.0 * PUBLISH
+    bike.wait_for_messages('diagnostics', 3, t0, timeout=10.0)
+    for topic in ('joint_states', 'state', 'pose', 'odom', 'markers', '/clock'):
+        assert not [m for t, m in bike.since(topic, t0) if t > t0 + 0.5], topic
+    beats = bike.since('diagnostics', t0)
+    assert all({kv.key: kv.value for kv in m.status[0].values}['state'] == 'paused'
+               for _, m in beats)
+    assert all(stamp(m) == pytest.approx(frozen, abs=1e-6) for _, m in beats)
 
 
 def test_parameters_are_described_and_bad_updates_refused(bike):
@@ -448,6 +444,9 @@ def test_parameters_are_described_and_bad_updates_refused(bike):
         assert d.read_only == spec.read_only, spec.name
         if spec.range is not None:
             assert d.floating_point_range or d.integer_range, spec.name
+        assert d.additional_constraints == spec.constraints, spec.name
+    constraints = {d.name: d.additional_constraints for d in descriptors}
+    assert constraints['on_fall'] == 'one of: stop, reset'
     kinds = {d.name: d.type for d in descriptors}
     assert kinds['rate_hz'] == ParameterType.PARAMETER_INTEGER
     assert kinds['bicycle'] == ParameterType.PARAMETER_STRING
@@ -481,17 +480,25 @@ def test_a_valid_publish_rate_update_is_taken_live(bike):
         bike.set_ok(publish_rate_hz=100.0)
 
 
-def settled_state(probe, timeout=5.0):
-    """Wait for the simulation to stand still: a state stamped like the one before it."""
-    t0 = time.monotonic()
+def settled_state(probe, timeout=10.0):
+    """Wait until the bicycle stands still (its diagnostics say fallen or diverged) and no
+    state has come for 0.5 s; return the last state: the one it stands at, published once."""
+    probe.wait_for(lambda: probe.latest('diagnostics') and {
+        kv.key: kv.value for kv in probe.latest('diagnostics').status[0].values}['state']
+        in ('fallen', 'diverged'), timeout, 'the bicycle to stop')
 
-    def settled():
-        states = [m for _, m in probe.since('state', t0)]
-        for a, b in zip(states, states[1:]):
-            if stamp(a) == stamp(b):
-                return b
-        return None
-    return probe.wait_for(settled, timeout, 'the state to stop changing')
+    def quiet():
+        with probe.lock:
+            last = probe.messages['state'][-1]
+        return last[1] if time.monotonic() - last[0] > 0.5 else None
+    return probe.wait_for(quiet, timeout, 'the states to stop')
+
+
+def assert_silent(probe, seconds=1.0):
+    """No state arrives for ``seconds``: nothing moves, and no stamp is sent twice."""
+    t0 = time.monotonic()
+    time.sleep(seconds)
+    assert not probe.since('state', t0)
 
 
 def test_fall_with_on_fall_stop(bike, restore):
@@ -503,8 +510,7 @@ def test_fall_with_on_fall_stop(bike, restore):
     frozen = settled_state(bike)
     roll = dict(zip(frozen.name, frozen.position))['roll']
     assert math.pi / 4 < roll < math.pi / 4 + 0.05
-    later = bike.wait_for_messages('state', 30)[-1][1]
-    assert stamp(later) == stamp(frozen) and list(later.position) == list(frozen.position)
+    assert_silent(bike)
     log = bike.process.log()
     match = re.search(r'fell at t = [0-9.]+ s .*roll = ([0-9.]+) rad.*on_fall=stop', log)
     assert match and math.pi / 4 < float(match.group(1)) < math.pi / 4 + 0.05, log
@@ -537,8 +543,7 @@ def test_roll_torque_sign_and_a_failed_integration_stops_until_reset(bike, resto
     """+200 N m roll torque (about x forward: leans right) until the model cannot go on."""
     t_clock0 = bike.restart(initial_speed=0.0, initial_roll=0.3, initial_roll_rate=0.0,
                             fall_angle=1.55, steer_limit=math.pi, command_timeout=0.0)
-    bike.publish('roll_torque', 200.0)
-    bike.delivered('roll_torque')
+    bike.publish_taken('roll_torque', 200.0)
     t0 = time.monotonic()
     bike.pause(False)
     bike.wait_for(lambda: 'integration failed' in bike.process.log(), 10.0,
@@ -551,13 +556,12 @@ def test_roll_torque_sign_and_a_failed_integration_stops_until_reset(bike, resto
     rolls = bike.wait_for(running_rolls, 10.0, 'the states of the run')
     frozen = settled_state(bike)
     assert rolls[5] > 0.3               # leans right first
-    later = bike.wait_for_messages('state', 20)[-1][1]
-    assert stamp(later) == stamp(frozen)   # stopped
-    assert all(math.isfinite(v) for v in later.position)
+    assert_silent(bike)                 # stopped
+    assert all(math.isfinite(v) for v in frozen.position)
     bike.wait_for(lambda: {kv.key: kv.value for kv in bike.latest('diagnostics').status[0]
                            .values}['state'] == 'diverged', 3.0, 'diagnostics: diverged')
     bike.reset()
-    bike.wait_for(lambda: stamp(bike.fresh_state()) > stamp(later), 3.0, 'running again')
+    bike.wait_for(lambda: stamp(bike.fresh_state()) > stamp(frozen), 3.0, 'running again')
 
 
 @pytest.mark.timing

@@ -82,7 +82,7 @@ def test_messages_decode_and_the_description_is_latched(live):
     clients.append(Client(port))   # a client of its own: it subscribes late
     client = clients[-1]
     ids = client.subscribe(f'{NS}/state', f'{NS}/robot_description', first_id=10)
-    urdf = RobotModel.of(Simulator()).urdf()
+    urdf = RobotModel.of(Simulator(), steer_effort=2.0).urdf()   # its max_steer_torque
     _, _, _, payload = client.data(ids[f'{NS}/robot_description'])
     assert deserialize_message(payload, String).data == urdf
     _, _, log_time, payload = client.data(ids[f'{NS}/state'])

@@ -23,7 +23,7 @@ from bicycle_sim import cli
 from bicycle_sim.dynamics import names
 from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.interface import conventions as rc
-from bicycle_sim.interface import robot
+from bicycle_sim.interface import robot, settings
 
 yourdfpy = pytest.importorskip('yourdfpy')
 
@@ -105,14 +105,35 @@ def test_the_urdf_is_valid_and_names_the_links_and_joints(model):
     assert sorted(link.name for link in urdf.robot.links) == sorted(robot.LINKS)
     assert [j.name for j in urdf.robot.joints] == list(robot.JOINTS)
     assert tuple(urdf.actuated_joint_names) == rc.JOINT_NAMES == robot.MOVING_JOINTS
-    assert all(urdf.joint_map[name].type == 'continuous' for name in robot.MOVING_JOINTS)
+    wheels = ('rear_wheel_joint', 'front_wheel_joint')
+    assert all(urdf.joint_map[name].type == 'continuous' for name in wheels)
     assert all(urdf.joint_map[name].type == 'fixed' for name in robot.FIXED_JOINTS)
+    # The steer joint is revolute within the limits the simulation applies (the settings'
+    # defaults: steer_limit, a fall beyond it; max_steer_torque, the command clamp).
+    steer = urdf.joint_map['steer_joint']
+    assert steer.type == 'revolute'
+    defaults = settings.defaults()
+    assert (steer.limit.lower, steer.limit.upper, steer.limit.effort, steer.limit.velocity) == (
+        -defaults['steer_limit'], defaults['steer_limit'], defaults['max_steer_torque'],
+        settings.SPECS['initial_steer_rate'].range[1])
     # Something to see in RViz: every link has visuals.
     assert all(link.visuals for link in urdf.robot.links)
     # The root carries no inertia (KDL ignores it); the four bodies' masses are elsewhere.
     assert urdf.link_map['base_link'].inertial is None
     assert {name for name, link in urdf.link_map.items() if link.inertial} == set(
         robot.BODY_LINKS.values())
+
+
+def test_the_steer_joint_has_the_limits_it_is_given(sim):
+    urdf = load(robot.RobotModel.of(sim, steer_limit=0.9, steer_effort=3.5).urdf())
+    limit = urdf.joint_map['steer_joint'].limit
+    assert (limit.lower, limit.upper, limit.effort) == (-0.9, 0.9, 3.5)
+    # A live change of the settings: the same model but for the limits.
+    model = robot.RobotModel.of(sim)
+    assert model.with_steer_limits(0.9, 3.5).urdf() == robot.RobotModel.of(
+        sim, steer_limit=0.9, steer_effort=3.5).urdf()
+    with pytest.raises(ValueError, match='steer_limit must be in'):
+        robot.RobotModel.of(sim, steer_limit=0.0)
 
 
 def test_the_root_link_can_be_renamed(sim):

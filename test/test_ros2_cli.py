@@ -135,9 +135,12 @@ def listed(res):
 
 
 def expected_topics():
+    """The table's topics resolved in the namespace, /clock remapped there by the launch file
+    (each simulator its own clock)."""
     from bicycle_sim.interface import settings as st, topics
     values = dict(st.defaults(), **OVERRIDES)
-    return {topics.absolute(spec.name, NS): spec.type for spec in topics.enabled(values)}
+    return {(f'{NS}/clock' if spec.name == '/clock' else topics.absolute(spec.name, NS)):
+            spec.type for spec in topics.enabled(values)}
 
 
 def test_topic_list_shows_every_topic_of_the_table_with_its_type(ros2, launched):

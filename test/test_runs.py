@@ -36,7 +36,8 @@ def simulated(tmp_path_factory):
     d = tmp_path_factory.mktemp('simulated')
     (d / 'torques.csv').write_text(TORQUES)
     out = d / 'run.mcap'
-    result = headless.simulate_to_mcap(out, 3.0, {'initial_speed': 4.0},
+    # a schedule with the live commands' timeout: each value counts as zero 0.5 s after it
+    result = headless.simulate_to_mcap(out, 3.0, {'initial_speed': 4.0, 'command_timeout': 0.5},
                                        torques=d / 'torques.csv', progress=False)
     return out, result
 
@@ -200,8 +201,6 @@ def test_node_recording_round_trip_and_replay(tmp_path, node_process, probe):
         t0 = time.monotonic()
         bike.publish('rear_wheel_torque', 10.0)
         bike.publish('roll_torque', float('nan'))
-        bike.delivered('rear_wheel_torque')
-        bike.delivered('roll_torque')
         bike.wait_for(lambda: 'non-finite roll_torque' in node.log(), 10.0,
                       'the non-finite roll_torque in the log')
         bike.wait_for(lambda: any(m.effort[0] == 10.0 for _, m in

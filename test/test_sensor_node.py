@@ -1,4 +1,4 @@
-"""The node's simulated sensors over DDS (``sensors:=true``): ``imu`` and
+"""The node's simulated sensors over DDS (``sensors:=true``): ``imu/data_raw`` and
 ``sensors/joint_states`` with their frame ids, rates and covariances, ``imu_link`` on
 /tf_static and in robot_description; the recording of a headless run holds them.
 
@@ -32,9 +32,10 @@ class Listener(RosContext):
         from std_msgs.msg import String
         from tf2_msgs.msg import TFMessage
         latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.got = {name: [] for name in ('imu', 'sensors/joint_states', '/tf_static',
-                                          'robot_description')}
-        for name, kind, qos in (('imu', Imu, 1000), ('sensors/joint_states', JointState, 1000),
+        self.got = {name: [] for name in ('imu/data_raw', 'sensors/joint_states',
+                                          '/tf_static', 'robot_description')}
+        for name, kind, qos in (('imu/data_raw', Imu, 1000),
+                                ('sensors/joint_states', JointState, 1000),
                                 ('/tf_static', TFMessage, latched),
                                 ('robot_description', String, latched)):
             self.node.create_subscription(kind, name, self.got[name].append, qos)
@@ -46,7 +47,8 @@ def received(tmp_path_factory):
     node = NodeProcess(log, *PARAMS)
     listener = Listener()
     try:
-        wait_until(lambda: len(listener.got['imu']) >= 500 and listener.got['/tf_static']
+        wait_until(lambda: len(listener.got['imu/data_raw']) >= 500
+                   and listener.got['/tf_static']
                    and len(listener.got['sensors/joint_states']) >= 100, 60.0,
                    'sensor messages')
         yield {name: list(messages) for name, messages in listener.got.items()}
@@ -63,7 +65,7 @@ def _spacings(messages):
 
 def test_imu_messages_have_the_frame_rate_and_covariances(received):
     from bicycle_sim.sensors.devices import SensorConfig
-    imu = received['imu']
+    imu = received['imu/data_raw']
     assert {m.header.frame_id for m in imu} == {PREFIX + 'imu_link'}
     spacing = _spacings(imu)
     # 250 Hz: stamps 4 ms apart (a message lost on the way would show as a multiple).
@@ -118,9 +120,9 @@ def test_a_headless_recording_holds_the_sensor_topics(tmp_path):
     settings = dict(ZERO_NOISE, sensors=True, imu_rate_hz=100.0, initial_roll_rate=0.0)
     simulate_to_mcap(path, 0.5, settings, progress=False)
     contents = read_mcap(path)
-    assert contents.topics['/imu'] == 'sensor_msgs/msg/Imu'
+    assert contents.topics['/imu/data_raw'] == 'sensor_msgs/msg/Imu'
     assert contents.topics['/sensors/joint_states'] == 'sensor_msgs/msg/JointState'
-    imu = [m.message for m in contents.messages if m.topic == '/imu']
+    imu = [m.message for m in contents.messages if m.topic == '/imu/data_raw']
     assert len(imu) == 50
     # Zero noise at the steady 4.6 m/s straight run: the exact values of the model.
     sim = Simulator()
@@ -163,24 +165,37 @@ def test_the_controller_node_rides_on_the_sensors_alone(tmp_path, probe):
     import sys
 
     from conftest import ros_environment
+    from sensor_msgs.msg import JointState
+    from simulation_interfaces.srv import StepSimulation
     ns = '/sensor_rides'   # not the module's node's namespace: its sensors would mix in
+    clock = ('-r', f'/clock:={ns}/clock')   # and so would its /clock
     node = NodeProcess(tmp_path / 'node.log', ('sensors', True), ('initial_speed', 3.0),
                        ('start_paused', True), ('real_time_factor', 1.0),
-                       ros_args=('-r', f'__ns:={ns}'))
+                       ros_args=('-r', f'__ns:={ns}', *clock))
     controller_path = shutil.which('balance_controller', path=str(Path(sys.prefix) / 'bin'))
     log = open(tmp_path / 'controller.log', 'wb')
     controller = subprocess.Popen(
-        [controller_path, '--ros-args', '-r', f'__ns:={ns}', '-p', 'input:=sensors', '-p',
-         'target_speed:=3.0'],
+        [controller_path, '--ros-args', '-r', f'__ns:={ns}', *clock, '-p', 'input:=sensors',
+         '-p', 'target_speed:=3.0', '-p', 'use_sim_time:=true'],
         stdout=log, stderr=subprocess.STDOUT, env=ros_environment())
     p = probe(ns)
     try:
         p.wait_ready()
         graph = p.node
+        answers = []
+        graph.create_subscription(JointState, f'{ns}/joint_command',
+                                  lambda m: any(m.effort) and answers.append(m), 10)
+        step = graph.create_client(StepSimulation, f'{ns}/step_simulation')
         wait_until(lambda: graph.count_subscribers(f'{ns}/sensors/joint_states') > 0
-                   and graph.count_subscribers(f'{ns}/imu') > 0
-                   and graph.count_publishers(f'{ns}/joint_command') > 0, 60.0,
-                   'the controller')
+                   and graph.count_subscribers(f'{ns}/imu/data_raw') > 0
+                   and graph.count_publishers(f'{ns}/joint_command') > 0
+                   and step.service_is_ready(), 60.0, 'the controller')
+
+        def answered():   # no reading while paused: 10 steps give one to answer
+            if not answers:
+                p.result(step.call_async(StepSimulation.Request(steps=10)))
+            return answers
+        wait_until(answered, 60.0, 'the controller answering a reading', interval=0.2)
         start = p.pause(False)
         p.wait_for(lambda: (lambda m: m is not None and stamp(m) >= start + 12.0)(
             p.latest('state')), 60.0, '12 s of riding')
@@ -215,13 +230,13 @@ def test_simulate_records_the_sensors_with_sensors_and_needs_output(tmp_path, ca
     assert main(['simulate', '--quiet', '--duration', '0.5', '--output', str(path),
                  '--sensors']) == 0
     topics = read_mcap(path).topics
-    assert topics['/imu'] == 'sensor_msgs/msg/Imu'
+    assert topics['/imu/data_raw'] == 'sensor_msgs/msg/Imu'
     assert topics['/sensors/joint_states'] == 'sensor_msgs/msg/JointState'
     assert main(['simulate', '--quiet', '--duration', '0.5', '--output',
                  str(tmp_path / 'plain.mcap')]) == 0
-    assert '/imu' not in read_mcap(tmp_path / 'plain.mcap').topics
+    assert '/imu/data_raw' not in read_mcap(tmp_path / 'plain.mcap').topics
     capsys.readouterr()
     assert main(['simulate', '--duration', '0.5', '--sensors']) == 2
     assert capsys.readouterr().err.strip() == (
         'bicycle_sim simulate: error: --sensors needs --output (only recorded runs have '
-        'torque commands and sensor topics)')
+        'sensor topics)')

@@ -98,10 +98,19 @@ def test_solve_state_honours_the_independent_entries_and_refuses_the_rest():
     assert np.allclose(u, target.u, rtol=0, atol=1e-12)
     assert q[n.REAR_WHEEL] == sim.q[n.REAR_WHEEL] and q[n.FRONT_WHEEL] == sim.q[n.FRONT_WHEEL]
     position, quaternion, linear, angular = pose
-    tilted = rc.quaternion_from_rotation(rc.rotation_from_quaternion(quaternion)
-                                         @ rc.rot_y(1e-3))
-    for given, words in (((position + [0, 0, 1e-3], quaternion, linear, angular), 'position.z'),
-                         ((position, tilted, linear, angular), 'pitch'),
+
+    def tilted(pitch):   # the orientation turned about base_link's y (the rear axle)
+        return rc.quaternion_from_rotation(rc.rotation_from_quaternion(quaternion)
+                                           @ rc.rot_y(pitch))
+    # z and the pitch are solved: off within HEIGHT_ and PITCH_TOLERANCE they give the
+    # exact state (yaw and roll are the axle's, which the pitch does not turn).
+    for dz, pitch in ((1e-3, 0.0), (0.0, 1.8e-6), (-0.09, 0.24), (0.09, -0.24)):
+        qs, us = es.solve_state(Simulator(dt=DT), sim.q, sim.u, position + [0, 0, dz],
+                                tilted(pitch), linear, angular, rr, p0)
+        assert np.allclose(qs, q, rtol=0, atol=1e-12) and np.allclose(us, u, rtol=0, atol=1e-12)
+    assert es.HEIGHT_TOLERANCE == 0.1 and es.PITCH_TOLERANCE == 0.25
+    for given, words in (((position + [0, 0, 0.11], quaternion, linear, angular), 'position.z'),
+                         ((position, tilted(0.26), linear, angular), 'pitch'),
                          ((position, quaternion, linear + [0, 0, 0.01], angular), 'sideways'),
                          ((position, quaternion, linear, angular + [0, 0, 0.01]), 'yaw rate'),
                          ((position, 1.01 * quaternion, linear, angular), 'unit quaternion')):
@@ -125,14 +134,17 @@ class Control(RosContext):
         from simulation_interfaces import srv
         from simulation_interfaces.action import SimulateSteps
 
+        from rclpy.qos import DurabilityPolicy, QoSProfile
+
         self.ns, self.srv = ns, srv
         self.got = {topic: [] for topic in ('state', 'pose', 'odom', '/clock')}
+        latched = QoSProfile(depth=100, durability=DurabilityPolicy.TRANSIENT_LOCAL)
         for topic, kind in (('state', JointState), ('pose', PoseStamped), ('odom', Odometry),
                             ('/clock', Clock)):
             name = topic if topic.startswith('/') else f'{ns}/{topic}'
-            self.node.create_subscription(
+            self.node.create_subscription(   # state: latched (the frozen state of the start)
                 kind, name, lambda msg, t=topic: self.got[t].append((time.monotonic(), msg)),
-                100)
+                latched if topic == 'state' else 100)
         self.clients = {}
         self.action = ActionClient(self.node, SimulateSteps, f'{ns}/simulate_steps')
 
@@ -166,18 +178,23 @@ class Control(RosContext):
     def get_state(self):
         return self.ok('get_simulation_state').state.state
 
-    def after(self, topic, t0, timeout=10.0, settle=0.2):
-        """The newest message of ``topic`` once one has been received ``settle`` s after the
-        monotonic time ``t0``.  Messages published before a service answered can be taken
-        by this client's executor tens of milliseconds after the answer (measured: ~30 ms
-        after a grant of 100 steps), in order: the newest after the settling time is fresh."""
-        wait_until(lambda: self.got[topic] and self.got[topic][-1][0] > t0 + settle, timeout,
-                   f'a {topic} message')
-        return self.got[topic][-1][1]
+    def after(self, topic, clock_ns, since=0.0, timeout=10.0):
+        """The newest message of ``topic`` stamped ``clock_ns`` received at the monotonic time
+        ``since`` or later.  The node publishes each stamp once (a state after the steps that
+        reached it; while it stands still nothing), so this is the state at that clock, or,
+        after a reset that kept the clock, the state before the reset)."""
+        def found():
+            return next((m for t, m in reversed(self.got[topic])
+                         if t >= since and _ns(stamp_of(m)) == clock_ns), None)
+        return wait_until(found, timeout, f'a {topic} message stamped {clock_ns} ns')
 
 
 def _ns(t):
     return t.sec * 1_000_000_000 + t.nanosec
+
+
+def stamp_of(msg):
+    return msg.clock if hasattr(msg, 'clock') else msg.header.stamp
 
 
 def _vec(v):
@@ -198,8 +215,7 @@ def control(tmp_path_factory):
     try:
         client.call('get_simulator_features')
         assert client.action.wait_for_server(timeout_sec=TIMEOUT)
-        wait_until(lambda: client.got['state'] and client.got['/clock'], TIMEOUT,
-                   'the first state')
+        wait_until(lambda: client.got['state'], TIMEOUT, 'the first state (latched)')
         yield client
     finally:
         client.close()
@@ -208,8 +224,10 @@ def control(tmp_path_factory):
 
 
 def _steer(control):
-    """The node's steer angle and rate now, Moore signs (set_entity_state keeps them)."""
-    state, index = control.after('state', time.monotonic()), rc.STATE_NAMES.index('steer')
+    """The node's steer angle and rate now, Moore signs (set_entity_state keeps them): of the
+    last state published, at the clock now (a reset since would have reset them)."""
+    state = control.after('state', _ns(control.clock()))
+    index = rc.STATE_NAMES.index('steer')
     return -state.position[index], -state.velocity[index]
 
 
@@ -254,8 +272,7 @@ def test_granted_steps_advance_the_clock_exactly_as_the_core(control):
     assert _ns(clock.clock) == 500_000_000
     sim, _ = _core()
     sim.step(500)
-    state = control.after('state', time.monotonic())
-    assert _ns(state.header.stamp) == 500_000_000
+    state = control.after('state', 500_000_000, since=t0)
     positions, velocities = rc.state_to_ros(sim.q, sim.u)
     assert np.allclose(state.position, positions, rtol=0, atol=1e-12)
     assert np.allclose(state.velocity, velocities, rtol=0, atol=1e-12)
@@ -282,8 +299,8 @@ def test_steps_are_refused_with_the_standards_codes(control):
     result = control.step(50)   # the fall ends the grant after the first chunk of steps
     assert result.result == 4 and re.match(r'\d+ of 50 steps taken: the bicycle fell \(roll',
                                            result.error_message), result
-    result = control.step(1)
-    assert result.result == 4 and 'fallen' in result.error_message, result
+    result = control.step(1)   # RESULT_INCORRECT_STATE: the standard's code for the state
+    assert result.result == 3 and 'fallen' in result.error_message, result
     control.ok('reset_simulation')
     assert control.step(1).result == 1
 
@@ -291,9 +308,8 @@ def test_steps_are_refused_with_the_standards_codes(control):
 def test_the_entity_state_is_the_published_pose_and_odometry(control):
     _restart(control)
     control.step(250)
-    t0 = time.monotonic()
     entity = control.entity()
-    pose, odom = control.after('pose', t0), control.after('odom', t0)
+    pose, odom = control.after('pose', 250_000_000), control.after('odom', 250_000_000)
     assert entity.header.frame_id == FRAME == pose.header.frame_id
     assert _ns(entity.header.stamp) == 250_000_000 == _ns(pose.header.stamp)
     for got, published in zip(_pose(entity.pose), _pose(pose.pose)):
@@ -353,24 +369,35 @@ def test_set_entity_state_round_trips_and_refuses_what_the_constraints_fix(contr
     result = control.call('set_entity_state', entity='bicycle',
                           state=_entity_request(*given, frame=FRAME)).result
     assert result.result == 1, result
-    t0 = time.monotonic()
     entity = control.entity()
     got = (*_pose(entity.pose), _vec(entity.twist.linear), _vec(entity.twist.angular))
     for a, b in zip(got, given):
         assert np.allclose(a, b, rtol=0, atol=1e-9), (a, b)
     assert _ns(entity.header.stamp) == 100_000_000   # the clock goes on
-    pose = control.after('pose', t0)
-    for a, b in zip(_pose(pose.pose), got[:2]):
-        assert np.array_equal(a, b)
+    # z and the pitch are solved: a pose built from yaw and roll alone (pitch 0, z off by
+    # 5 cm) sets the same state as the exact one.
     position, quaternion, linear, angular = given
+    yaw, roll, _ = rc.yaw_roll_pitch(rc.rotation_from_quaternion(quaternion))
+    level = rc.quaternion_from_rotation(rc.rot_z(yaw) @ rc.rot_x(roll))
+    control.ok('set_entity_state', entity='bicycle', state=_entity_request(
+        position + [0, 0, 0.05], level, linear, angular))
+    again = control.entity()
+    for a, b in zip((*_pose(again.pose), _vec(again.twist.linear)), given[:3]):
+        assert np.allclose(a, b, rtol=0, atol=1e-9), (a, b)
+    # The stamp 100 ms was published before: the new state comes with the next step.
+    t0 = time.monotonic()
+    assert control.step(1).result == 1
+    pose = control.after('pose', 101_000_000, since=t0)
+    assert np.allclose(_pose(pose.pose)[0], got[0], rtol=0, atol=3.5 * DT + 1e-4)
+    got = (*_pose(control.entity().pose),)
     heading = rc.rotation_from_quaternion(quaternion)[:, 0]
     side = np.cross([0.0, 0.0, 1.0], heading)
     tilted = rc.quaternion_from_rotation(rc.rotation_from_quaternion(quaternion)
-                                         @ rc.rot_y(1e-3))
+                                         @ rc.rot_y(0.3))   # beyond PITCH_TOLERANCE
     for request, words in ((_entity_request(position, tilted, linear, angular), 'pitch'),
                            (_entity_request(position, quaternion, linear + 0.05 * side,
                                             angular), 'sideways'),
-                           (_entity_request(position + [0, 0, 0.01], quaternion, linear,
+                           (_entity_request(position + [0, 0, 0.2], quaternion, linear,
                                             angular), 'position.z'),
                            (_entity_request(*given, frame='map'), 'frame_id')):
         result = control.call('set_entity_state', entity='bicycle', state=request).result
@@ -381,28 +408,34 @@ def test_set_entity_state_round_trips_and_refuses_what_the_constraints_fix(contr
 
 
 def test_reset_simulation_scopes(control):
+    """What each scope resets, seen in the entity state and the published states: a reset of
+    the clock to 0 starts the stamps again (the state at 0 is published), one that keeps the
+    clock is seen at the next step (that stamp was published)."""
     from simulation_interfaces.srv import ResetSimulation as R
     _restart(control)
-    initial, _ = _core()
-    start = control.after('state', time.monotonic())
+    initial, robot = _core()
+    start = control.after('state', 0)
     assert np.allclose(start.position, rc.state_to_ros(initial.q, initial.u)[0], rtol=0,
                        atol=1e-12)
+    initial_pose = _pose(control.entity().pose)
     control.step(100)
     control.ok('reset_simulation', scope=R.Request.SCOPE_STATE)
     assert _ns(control.clock()) == 100_000_000
-    state = control.after('state', time.monotonic())
-    assert np.allclose(state.position, start.position, rtol=0, atol=1e-12)
+    for a, b in zip(_pose(control.entity().pose), initial_pose):
+        assert np.allclose(a, b, rtol=0, atol=1e-12)
     control.step(100)
-    before = control.after('state', time.monotonic())
+    before = control.after('state', 200_000_000)
+    t0 = time.monotonic()
     control.ok('reset_simulation', scope=R.Request.SCOPE_TIME)
     assert _ns(control.clock()) == 0
-    state = control.after('state', time.monotonic())
+    state = control.after('state', 0, since=t0)   # a new epoch: stamp 0 again
     assert np.allclose(state.position, before.position, rtol=0, atol=1e-12)
     assert np.allclose(state.velocity, before.velocity, rtol=0, atol=1e-12)
     control.step(100)
+    t0 = time.monotonic()
     control.ok('reset_simulation', scope=R.Request.SCOPE_DEFAULT)
     assert _ns(control.clock()) == 0
-    state = control.after('state', time.monotonic())
+    state = control.after('state', 0, since=t0)
     assert np.allclose(state.position, start.position, rtol=0, atol=1e-12)
     result = control.call('reset_simulation', scope=R.Request.SCOPE_SPAWNED).result
     assert result.result == 0 and 'spawned' in result.error_message
@@ -454,7 +487,7 @@ def test_simulate_steps_reports_feedback_and_is_cancellable(control):
 
     start = _ns(control.clock())
     outcome, refused = run(10_000_000, cancel=True)
-    assert refused.result == 4 and 'still to be taken' in refused.error_message, refused
+    assert refused.result == 3 and 'still to be taken' in refused.error_message, refused
     assert outcome.status == GoalStatus.STATUS_CANCELED
     taken = int(re.match(r'(\d+) of 10000000 steps taken', outcome.result.result.error_message)
                 .group(1))

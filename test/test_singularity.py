@@ -46,7 +46,8 @@ SCENARIOS = [
 @pytest.mark.parametrize('fall_angle', [math.pi / 4, 1.55])
 @pytest.mark.parametrize('name, ic', SCENARIOS, ids=[s[0] for s in SCENARIOS])
 def test_summary_conserves_energy_on_every_sample_until_the_run_ends(name, ic, fall_angle):
-    s = simulate_summary(duration=3.0, fall_angle=fall_angle, **ic)
+    rep103 = {k: -v if k.startswith('steer') else v for k, v in ic.items()}   # its inputs
+    s = simulate_summary(duration=3.0, fall_angle=fall_angle, **rep103)
     assert s['max_abs_energy_relative_change'] <= ENERGY_TOL
     assert abs(s['energy_relative_change']) <= ENERGY_TOL
     assert s['fell'] and s['fall_reason'] in ('roll', 'steer')   # not diverged

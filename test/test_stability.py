@@ -71,7 +71,7 @@ def test_second_bicycle_against_bicycleparameters(browser):
     np.testing.assert_allclose(ours, ref, rtol=0, atol=1e-8)
     # Critical speeds: the same root finding on the reference's eigenvalues.
     expected = linear.critical_speeds(lambda v: _reference_eigenvalues(values, [v])[0],
-                                      np.linspace(0.0, 10.0, stability.ROOT_GRID))
+                                      speeds)   # the speeds are the bracketing grid
     assert expected['weave_speed'] is not None and expected['capsize_speed'] is not None
     assert result['weave_speed'] == pytest.approx(expected['weave_speed'], abs=1e-8)
     assert result['capsize_speed'] == pytest.approx(expected['capsize_speed'], abs=1e-8)
@@ -120,12 +120,15 @@ def test_speeds_outside_the_range_are_reported_as_not_found(capsys):
     (['--speeds', '1:2'], "'1:2' is not START:STOP:STEP"),
     (['--speeds', 'a:2:1'], "START 'a' in 'a:2:1' is not a number"),
     (['--speeds', '0:nan:1'], "STOP 'nan' in '0:nan:1' is not finite"),
-    (['--speeds=-1:2:1'], "START '-1' in '-1:2:1' is negative"),
+    (['--speeds', '-1001:2:1'], "START '-1001' in '-1001:2:1' is beyond +/- 1000 m/s"),
+    (['--speeds', '0:1000.5:1'], "STOP '1000.5' in '0:1000.5:1' is beyond +/- 1000 m/s"),
     (['--speeds', '3:2:1'], "STOP '2' in '3:2:1' is not > START"),
     (['--speeds', '0:2:0'], "STEP '0' in '0:2:0' is not > 0"),
     (['--speeds', '0:1:2'], "'0:1:2' gives fewer than 2 speeds"),
+    (['--speeds', '0:10:201'], 'STEP 201 is more than STOP - START = 10 (--speeds is '
+                               'START:STOP:STEP)'),
     (['--speeds', '0:1000:0.001'], 'more than 100001'),
-    (['--plot', 'eig.svg'], "'eig.svg' does not end in .png"),
+    (['--plot', 'eig.txt'], "'eig.txt' does not end in .png, .pdf or .svg"),
     (['--plot', '/no/such/dir/eig.png'], 'does not exist'),
 ])
 def test_bad_arguments_give_one_line_errors(arguments, message, capsys):

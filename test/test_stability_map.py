@@ -78,7 +78,7 @@ def trail_map():
     import io
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        assert cli.main(['--vary', 'c=0.0:0.2:41', '--speeds', '0:10:201', '--json']) == 0
+        assert cli.main(['--vary', 'c=0.0:0.2:41', '--speeds', '0:10:0.05', '--json']) == 0
     return json.loads(out.getvalue())
 
 
@@ -95,7 +95,8 @@ def test_the_benchmark_point_equals_the_published_speeds(trail_map):
                                    atol=1e-8)
     assert trail_map['bicycle']['values'] == {'c': 0.08}
     assert trail_map['stable_width'][i] == pytest.approx(CAPSIZE - WEAVE, abs=1e-8)
-    assert trail_map['speeds'] == {'start': 0.0, 'stop': 10.0, 'count': 201}
+    assert trail_map['speeds'] == {'start': 0.0, 'stop': 10.0, 'step': pytest.approx(0.05),
+                                   'count': 201}
     assert trail_map['parameters'] is None and trail_map['parameterisation'] == 'benchmark'
     assert all(problem is None for problem in trail_map['problems'])
 
@@ -225,14 +226,14 @@ def test_plots(two_parameters, trail_map, tmp_path):
 
 
 def test_invalid_values_give_nan_points_with_the_reason(capsys):
-    assert cli.main(['--vary', 'mB=-10:100:12', '--speeds', '0:10:101', '--json']) == 0
+    assert cli.main(['--vary', 'mB=-10:100:12', '--speeds', '0:10:0.1', '--json']) == 0
     out = json.loads(capsys.readouterr().out)
     assert out['weave_speed'][:2] == [None, None] and out['stable_width'][1] is None
     assert 'mB = -10.0: must be > 0' in out['problems'][0]
     assert 'mB = 0.0: must be > 0' in out['problems'][1]
     assert all(p is None for p in out['problems'][2:])
     assert all(v is not None for v in out['weave_speed'][2:])
-    assert cli.main(['--vary', 'zB=-0.9:0.3:3', '--speeds', '0:10:101']) == 0
+    assert cli.main(['--vary', 'zB=-0.9:0.3:3', '--speeds', '0:10:0.1']) == 0
     text = capsys.readouterr().out
     assert 'zB = 0.3        not a valid bicycle: ' in text and 'above the ground' in text
     assert '1 point(s) not a valid bicycle' in text
@@ -256,7 +257,7 @@ def test_a_build_failure_is_an_error_not_an_invalid_point(monkeypatch):
 
 
 def test_text_output(capsys):
-    assert cli.main(['--vary', 'c=0.04:0.08:2', '--speeds', '2:8:61']) == 0
+    assert cli.main(['--vary', 'c=0.04:0.08:2', '--speeds', '2:8:0.1']) == 0
     out = capsys.readouterr().out.splitlines()
     assert out[0] == 'the benchmark bicycle: stability against c at 61 speeds 2 to 8 m/s'
     assert out[1] == ('the bicycle itself (c = 0.08): weave 4.2924 m/s, capsize 6.0243 m/s, '
@@ -288,11 +289,11 @@ def test_a_moore_bicycle_varies_moore_parameters(tmp_path, capsys):
     (['--vary', 'c=0:inf:3'], 'START and STOP must be finite'),
     (['--vary', 'c=0:1:1'], 'COUNT must be >= 2 with START != STOP, or 1 with START == STOP'),
     (['--vary', 'c=0:0:5'], 'COUNT must be >= 2 with START != STOP'),
-    (['--vary', 'c=0:1:3', '--speeds', '0:10'], "'0:10' is not START:STOP:COUNT"),
-    (['--vary', 'c=0:1:3', '--speeds', '5:1:10'], 'need 0 <= START < STOP <= 1000 m/s'),
-    (['--vary', 'c=0:1:3', '--speeds', '0:10:1'], 'need an integer in [2, 10001]'),
-    (['--vary', 'c=0:1:3', '--plot', 'map.svg'], "'map.svg' does not end in .png"),
-    (['--speeds', '0:10:11'], 'the following arguments are required: --vary'),
+    (['--vary', 'c=0:1:3', '--speeds', '0:10'], "'0:10' is not START:STOP:STEP"),
+    (['--vary', 'c=0:1:3', '--speeds', '5:1:10'], "STOP '1' in '5:1:10' is not > START"),
+    (['--vary', 'c=0:1:3', '--speeds', '0:10:201'], 'STEP 201 is more than STOP - START'),
+    (['--vary', 'c=0:1:3', '--plot', 'map.txt'], "'map.txt' does not end in .png, .pdf or .svg"),
+    (['--speeds', '0:10:0.1'], 'the following arguments are required: --vary'),
 ])
 def test_bad_arguments_give_one_line_errors(arguments, message, capsys):
     with pytest.raises(SystemExit) as exc:
@@ -303,8 +304,9 @@ def test_bad_arguments_give_one_line_errors(arguments, message, capsys):
 
 
 @pytest.mark.parametrize('arguments, message', [
-    (['--vary', 'trail=0:1:3'], "'trail' is not a parameter of this bicycle (benchmark form); "
-                                'allowed: w, c, lam, g, rR, mR, IRxx,'),
+    (['--vary', 'trail=0:1:3'], "'trail' is not a parameter of this bicycle (benchmark form): "
+                                "'trail' is called 'c' here (the trail [m], Meijaard et al. "
+                                '2007 names); allowed: w, c, lam, g, rR, mR, IRxx,'),
     (['--vary', 'c=0:1:3', '--vary', 'c=0:1:3'], "'c' is varied twice"),
     (['--vary', 'c=0:1:3', '--vary', 'w=1:2:3', '--vary', 'g=9:10:3'],
      'vary one or two parameters, not 3'),
@@ -344,4 +346,4 @@ def test_the_verb_is_registered_on_the_command():
     assert args.func is cli.run and args.command == 'stability-map'
     assert args.vary[0][0] == 'lam'
     np.testing.assert_allclose(args.vary[0][1], [0.2, 0.25, 0.3, 0.35, 0.4])
-    assert args.speeds == (0.0, 10.0, 201)
+    np.testing.assert_allclose(args.speeds, np.linspace(0.0, 10.0, 201), rtol=0, atol=1e-12)

@@ -249,9 +249,10 @@ def test_existing_output_needs_resume_or_force(tmp_path, monkeypatch):
     spec = load_spec(spec_file(tmp_path))
     out = tmp_path / 'out.parquet'
     run_sweep(spec, out, workers=0, progress=None)
-    with pytest.raises(ValueError, match='exists; use --resume .* or --force'):
+    # From Python the message names run_sweep's keyword arguments, not the command's flags.
+    with pytest.raises(ValueError, match='exists; use resume=True .* or force=True to start'):
         run_sweep(spec, out, workers=0, progress=None)
-    with pytest.raises(ValueError, match='not both'):
+    with pytest.raises(ValueError, match='give resume=True or force=True, not both'):
         run_sweep(spec, out, workers=0, resume=True, force=True, progress=None)
     assert run_sweep(spec, out, workers=0, force=True, progress=None)['computed'] == 4
     other = load_spec(dict(SPEC, duration=1.0))
@@ -375,3 +376,25 @@ def test_the_progress_bar_counts_runs():
     lines = stream.getvalue().splitlines()
     assert lines[0].startswith('[###.......] 1/3 runs')
     assert lines[-1].startswith('[##########] 3/3 runs') and 'ETA' not in lines[-1]
+
+
+def test_a_common_parameter_name_points_to_the_benchmark_name(tmp_path):
+    with pytest.raises(ValueError) as error:
+        load_spec({'duration': 1.0, 'grid': {'trail': [0.05, 0.08], 'head_angle': [0.3]}})
+    text = str(error.value)
+    assert "grid.trail[0]: unknown input 'trail' ('trail' is called 'c' here (the trail [m]" \
+        in text
+    assert "'head_angle' is called 'lam' here (the steer axis tilt, pi/2 minus the head " \
+        'angle [rad]' in text
+    with pytest.raises(ValueError, match="'trail' is the benchmark parameter 'c'"):
+        load_spec({'duration': 1.0, 'bicycle': 'benchmark_moore', 'grid': {'trail': [0.1]}})
+
+
+def test_a_fall_at_the_steer_singularity_is_a_fall_not_a_divergence():
+    """Without a steer limit (pi) the accuracy check ends the 2 m/s run near the singularity:
+    fall_reason 'singularity'; 'diverged' stays for numerical failures."""
+    spec = load_spec({'duration': 3.0, 'steer_limit': math.pi,
+                      'fixed': {'initial_roll_rate': 0.5}, 'grid': {'speed': [2.0]}})
+    result = simulate_run(expand(spec)[0])
+    assert result['fell'] and result['fall_reason'] == 'singularity'
+    assert result['fall_time_s'] == pytest.approx(0.923, abs=1e-9)

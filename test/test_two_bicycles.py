@@ -1,8 +1,10 @@
 """Two bicycles on one ROS graph: two nodes in two namespaces with two frame prefixes.
 
 Their topics and services stay in their namespaces, their TF trees stay apart (one global
-/tf and /tf_static, as tf2 expects, with prefixed frames), a command or a pause reaches one
-bicycle only, and each tree's ``odom -> base_link`` equals its own ``pose`` exactly.
+/tf and /tf_static, as tf2 expects, with prefixed frames), their diagnostics too (one global
+/diagnostics, as aggregators expect, with statuses named after each node's full name), a
+command or a pause reaches one bicycle only, and each tree's ``odom -> base_link`` equals its
+own ``pose`` exactly.
 """
 
 import time
@@ -20,6 +22,7 @@ class Listener(RosContext):
 
     def __init__(self):
         super().__init__('two_bicycles')
+        from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PoseStamped
         from rclpy.qos import DurabilityPolicy, QoSProfile
         from sensor_msgs.msg import JointState
@@ -28,7 +31,9 @@ class Listener(RosContext):
         from tf2_msgs.msg import TFMessage
 
         latched = QoSProfile(depth=10, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-        self.got = {'/tf': [], '/tf_static': []}
+        self.got = {'/tf': [], '/tf_static': [], '/diagnostics': []}
+        self.node.create_subscription(DiagnosticArray, '/diagnostics',
+                                      self.got['/diagnostics'].append, 100)
         self.node.create_subscription(TFMessage, '/tf', self.got['/tf'].append, 1000)
         self.node.create_subscription(TFMessage, '/tf_static', self.got['/tf_static'].append,
                                       latched)
@@ -41,6 +46,15 @@ class Listener(RosContext):
                 self.node.create_subscription(kind, name, self.got[name].append, qos)
             self.steer[ns] = self.node.create_publisher(Float64, f'{ns}/steer_torque', 10)
             self.pause[ns] = self.node.create_client(SetBool, f'{ns}/pause')
+
+    def status(self, ns, after=0):
+        """The latest diagnostic status of the bicycle in ``ns`` among the messages received
+        from index ``after`` on (None if none)."""
+        for msg in reversed(list(self.got['/diagnostics'])[after:]):
+            for status in msg.status:
+                if status.name == f'{ns}/bicycle_sim: simulation loop':
+                    return status
+        return None
 
     def call_pause(self, ns, on):
         from std_srvs.srv import SetBool
@@ -138,6 +152,27 @@ def test_a_command_and_a_pause_reach_one_bicycle_only(bikes):
         assert stamp(listener.got['/b/pose'][-1]) > running + 0.2   # b runs on
     finally:
         listener.steer['/b'].publish(_float(0.0))
+        listener.call_pause('/a', False)
+
+
+def test_the_diagnostics_of_the_two_bicycles_stay_apart(bikes):
+    listener, _ = bikes
+    statuses = wait_until(lambda: (lambda s: s if all(s) else None)(
+        [listener.status(ns) for ns in BIKES]), 10.0, 'the diagnostics of both bicycles')
+    for ns, status in zip(BIKES, statuses):
+        assert status.hardware_id == f'{ns}/bicycle_sim'
+    names = {s.name for msg in list(listener.got['/diagnostics']) for s in msg.status}
+    assert names == {f'{ns}/bicycle_sim: simulation loop' for ns in BIKES}
+
+    def state(ns, after):
+        status = listener.status(ns, after)
+        return status and {kv.key: kv.value for kv in status.values}['state']
+    listener.call_pause('/a', True)
+    try:
+        after = len(listener.got['/diagnostics'])
+        wait_until(lambda: (state('/a', after), state('/b', after)) == ('paused', 'running'),
+                   10.0, 'a paused and b running in their own statuses')
+    finally:
         listener.call_pause('/a', False)
 
 

@@ -11,15 +11,29 @@ CMake and Ninja into that interpreter's prefix (the venv), laid out like the whe
   ROS wheels' start-up hook sets, and the libraries carry an $ORIGIN RPATH as well),
 * lib/pythonX.Y/site-packages/<pkg>/ (the Python package and its type support modules).
 
-A package that already imports (a full ROS install, or an earlier run) is left alone, unless
-this script installed it from different vendored files (then it is rebuilt).  What each build
-installed is listed in share/<pkg>/vendored_install_manifest.txt; --uninstall removes exactly
-those files.  Build trees go to build/interfaces/<pkg>/.
+Type supports (--typesupports): ``python`` (the default) generates only what rclpy on
+rmw_fastrtps_cpp (the project's rmw) uses: the C structs and type descriptions, the Python
+package, the C type support dispatch, the Fast DDS C type support, and the C introspection type
+support (rmw_fastrtps_cpp builds the DDS type object from it: without it a publisher fails with
+"failed to register type object"); not the C++ headers and type supports, which Python never
+loads (about half the build time); and the type support libraries are unity builds (a third
+of the rest; interfaces_fixup.cmake).  ``all`` is every generator that rosidl_default_generators
+registers, as a colcon build makes them (for C++ code using the messages, or another rmw such
+as rmw_cyclonedds_cpp); it is the default where the prefixes list an rmw implementation other
+than rmw_fastrtps_cpp.  An earlier build of ``all`` serves ``python`` too.
 
-Usage: python tools/build_interfaces.py [--python PY] [--jobs N] [--force] [--uninstall] [PKG...]
+A package that already imports (a full ROS install, or an earlier run) is left alone, unless
+this script installed it from different vendored files or type supports (then it is rebuilt).
+What each build installed is listed in share/<pkg>/vendored_install_manifest.txt; --uninstall
+removes exactly those files.  Build trees go to build/interfaces/<pkg>/; the packages build
+side by side (--jobs each).
+
+Usage: python tools/build_interfaces.py [--python PY] [--jobs N] [--typesupports python|all]
+       [--force] [--uninstall] [PKG...]
 """
 
 import argparse
+import concurrent.futures
 import hashlib
 import json
 import os
@@ -27,6 +41,7 @@ from pathlib import Path
 import shutil
 import subprocess
 import sys
+import threading
 import time
 
 REPO = Path(__file__).resolve().parents[1]
@@ -36,6 +51,13 @@ FIXUP = Path(__file__).resolve().parent / 'interfaces_fixup.cmake'
 MANIFEST = 'vendored_install_manifest.txt'
 STAMP = 'vendored_source.sha256'
 SUBMODULES = ('msg', 'srv', 'action')
+INSTALL_LOCK = threading.Lock()
+#: --typesupports python: the generators left out (rosidl registers all it finds; see
+#: interfaces_fixup.cmake): C++ only.
+CPP_GENERATORS = ('rosidl_generator_cpp', 'rosidl_typesupport_cpp',
+                  'rosidl_typesupport_fastrtps_cpp', 'rosidl_typesupport_introspection_cpp')
+#: rmw implementations served by --typesupports python (rmw_implementation is the dispatcher).
+PYTHON_RMWS = {'rmw_fastrtps_cpp', 'rmw_implementation'}
 
 
 class BuildError(Exception):
@@ -51,9 +73,11 @@ def vendored_packages(names=()):
     return [found[n] for n in (names or found)]
 
 
-def source_digest(pkg_dir):
-    """sha256 over the vendored package's files (names and contents)."""
+def source_digest(pkg_dir, typesupports='all'):
+    """sha256 over the vendored package's files (names and contents) and the type supports."""
     digest = hashlib.sha256()
+    if typesupports != 'all':   # builds of 'all' keep the stamps they had before the option
+        digest.update(f'typesupports={typesupports}'.encode() + b'\0')
     for path in sorted(p for p in pkg_dir.rglob('*') if p.is_file()):
         digest.update(path.relative_to(pkg_dir).as_posix().encode() + b'\0')
         digest.update(path.read_bytes() + b'\0')
@@ -84,6 +108,24 @@ def python_info(python):
     return json.loads(result.stdout.strip().splitlines()[-1])
 
 
+def default_typesupports(prefix):
+    """'python' unless a prefix (this one, AMENT_PREFIX_PATH) has another rmw than Fast DDS."""
+    prefixes = [Path(prefix)] + [Path(p) for p in os.environ.get('AMENT_PREFIX_PATH', '').split(
+        os.pathsep) if p]
+    rmws = {f.name for p in prefixes
+            for f in (p / 'share' / 'ament_index' / 'resource_index' / 'rmw_typesupport_c').glob(
+                '*')}
+    return 'python' if rmws <= PYTHON_RMWS else 'all'
+
+
+def typesupport_options(typesupports):
+    """The CMake options of ``--typesupports``."""
+    if typesupports == 'all':
+        return []
+    return [f'-DVENDORED_INTERFACES_SKIP_GENERATORS={";".join(CPP_GENERATORS)}',
+            '-DVENDORED_INTERFACES_UNITY_BUILD=ON']
+
+
 def require_tools(prefix, info):
     """Fail with one line if a build tool or the ROS build packages are missing."""
     for tool, hint in (('cmake', 'cmake'), ('ninja', 'ninja-build')):
@@ -101,7 +143,7 @@ def require_tools(prefix, info):
     for pkg in ('ament_cmake', 'rosidl_default_generators', 'python_cmake_module'):
         if not (prefix / 'share' / pkg).is_dir():
             raise BuildError(f'{pkg} is not installed in {prefix} '
-                             '(pip install -r requirements.txt)')
+                             '(pip install -r requirements/runtime.txt)')
 
 
 def run(cmd, log, env):
@@ -117,8 +159,12 @@ def run(cmd, log, env):
         raise BuildError(f'{Path(cmd[0]).name} failed ({error}); see {log}')
 
 
-def build(python, info, pkg_dir, jobs):
-    """Configure, build and install one package; return the seconds it took."""
+def build(python, info, pkg_dir, jobs, typesupports, before_install=None):
+    """Configure, build and install one package; return the seconds it took.
+
+    ``before_install()`` runs between the build and the install (removing an earlier install:
+    the package is missing from the prefix for about a second, not for the whole build).
+    """
     prefix = Path(info['prefix'])
     name = pkg_dir.name
     build_dir = BUILD_ROOT / name
@@ -142,15 +188,41 @@ def build(python, info, pkg_dir, jobs):
          f'-DCMAKE_PROJECT_INCLUDE={FIXUP}',
          f'-DPython3_EXECUTABLE={python}',
          f'-DPython3_INCLUDE_DIR={info["include"]}',
-         f'-DPYTHON_EXECUTABLE={python}'], log, env)
+         f'-DPYTHON_EXECUTABLE={python}',
+         *typesupport_options(typesupports)], log, env)
     run(['cmake', '--build', str(build_dir), '--parallel', str(jobs)], log, env)
-    run(['cmake', '--install', str(build_dir)], log, env)
+    with INSTALL_LOCK:   # one package at a time changes the prefix (uninstall prunes dirs)
+        if before_install is not None:
+            before_install()
+        run(['cmake', '--install', str(build_dir)], log, env)
     installed = (build_dir / 'install_manifest.txt').read_text().split()
     share = prefix / 'share' / name
     (share / MANIFEST).write_text('\n'.join(installed + [str(share / MANIFEST),
                                                          str(share / STAMP)]) + '\n')
-    (share / STAMP).write_text(source_digest(pkg_dir) + '\n')
+    (share / STAMP).write_text(source_digest(pkg_dir, typesupports) + '\n')
     return time.monotonic() - t0
+
+
+def up_to_date(python, prefix, pkg_dir, typesupports):
+    """Whether ``pkg_dir`` needs no build: it imports, and is either not ours (a full ROS
+    install) or built here from these files, with these type supports or all of them."""
+    stamp = prefix / 'share' / pkg_dir.name / STAMP
+    if stamp.is_file() and stamp.read_text().strip() not in {
+            source_digest(pkg_dir, typesupports), source_digest(pkg_dir)}:
+        return False
+    return probe(python, pkg_dir)
+
+
+def build_one(python, info, pkg_dir, jobs, typesupports):
+    """Build and install ``pkg_dir`` in place of an earlier install of ours; the seconds."""
+    prefix = Path(info['prefix'])
+    name = pkg_dir.name
+    ours = (prefix / 'share' / name / STAMP).is_file()
+    seconds = build(python, info, pkg_dir, jobs, typesupports,
+                    (lambda: uninstall(prefix, name)) if ours else None)
+    if not probe(python, pkg_dir):
+        raise BuildError(f'{name} was installed into {prefix} but does not import')
+    return seconds
 
 
 def uninstall(prefix, name):
@@ -187,6 +259,9 @@ def main(argv=None):
     parser.add_argument('--python', default=sys.executable,
                         help='the interpreter to install for (default: this one)')
     parser.add_argument('--jobs', type=int, default=os.cpu_count() or 2)
+    parser.add_argument('--typesupports', choices=('python', 'all'), default=None,
+                        help='python: what rclpy on rmw_fastrtps_cpp needs (the default, unless '
+                        'another rmw is installed); all: every rosidl generator (C++ too)')
     parser.add_argument('--force', action='store_true',
                         help='rebuild even where the package imports')
     parser.add_argument('--uninstall', action='store_true',
@@ -201,21 +276,20 @@ def main(argv=None):
                 count = uninstall(prefix, pkg_dir.name)
                 print(f'build_interfaces: {pkg_dir.name}: removed {count} files')
             return 0
-        for pkg_dir in packages:
-            name = pkg_dir.name
-            stamp = prefix / 'share' / name / STAMP
-            ours = stamp.is_file()
-            current = ours and stamp.read_text().strip() == source_digest(pkg_dir)
-            if not args.force and (current or not ours) and probe(args.python, pkg_dir):
-                continue  # importable: built here from these files, or provided otherwise
+        typesupports = args.typesupports or default_typesupports(prefix)
+        todo = [pkg_dir for pkg_dir in packages
+                if args.force or not up_to_date(args.python, prefix, pkg_dir, typesupports)]
+        if todo:
             require_tools(prefix, info)
-            if ours:
-                uninstall(prefix, name)
-            seconds = build(args.python, info, pkg_dir, args.jobs)
-            if not probe(args.python, pkg_dir):
-                raise BuildError(f'{name} was installed into {prefix} but does not import')
-            print(f'build_interfaces: built and installed {name} into {prefix} '
-                  f'in {seconds:.1f} s')
+        # The packages are independent: built side by side (each build leaves one core idle
+        # much of the time, in its configure step and single-threaded generators).
+        with concurrent.futures.ThreadPoolExecutor(max(1, len(todo))) as pool:
+            builds = [pool.submit(build_one, args.python, info, pkg_dir, args.jobs,
+                                  typesupports) for pkg_dir in todo]
+            for pkg_dir, future in zip(todo, builds):
+                seconds = future.result()
+                print(f'build_interfaces: built and installed {pkg_dir.name} ({typesupports} '
+                      f'type supports) into {prefix} in {seconds:.1f} s', flush=True)
     except BuildError as exc:
         print(f'build_interfaces: error: {exc}', file=sys.stderr)
         return 1

@@ -16,7 +16,7 @@ import subprocess
 import sys
 import time
 
-from bicycle_sim.cli.common import bounded_float
+from bicycle_sim.cli.common import bounded_float, plain_help
 from bicycle_sim.interface.settings import SPECS
 
 #: How long [s] the demo waits for the controller to answer the (paused) simulator.
@@ -70,6 +70,16 @@ def _port(text):
     return value
 
 
+def _foxglove_missing():
+    """Why the live Foxglove view cannot be served here (foxglove-sdk is missing), or None."""
+    from bicycle_sim.errors import MissingDependencyError
+    try:
+        import bicycle_sim.ros.foxglove  # noqa: F401
+    except MissingDependencyError as exc:
+        return f'--foxglove-port: {exc}'
+    return None
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog='bicycle_sim demo', description=__doc__.splitlines()[0])
     parser.add_argument('--duration', type=bounded_float(*SPECS['duration'].range, ' s'),
@@ -83,7 +93,10 @@ def main(argv=None):
     parser.add_argument('--foxglove-port', type=_port, default=0, metavar='PORT',
                         help='serve the run live to the Foxglove app on ws://127.0.0.1:PORT '
                         '(0: off) (0)')
-    args = parser.parse_args(argv)
+    args = plain_help(parser).parse_args(argv)
+    if args.foxglove_port and (missing := _foxglove_missing()):
+        print(f'bicycle_sim demo: error: {missing}', file=sys.stderr)
+        return 2
     record_dir = pathlib.Path(args.record_dir)
     try:
         record_dir.mkdir(parents=True, exist_ok=True)
@@ -94,8 +107,8 @@ def main(argv=None):
     procs = []
     try:
         if args.controller:
-            procs.append(subprocess.Popen([
-                _executable('balance_controller'), '--ros-args',
+            procs.append(subprocess.Popen([   # on the simulator's /clock: see its watchdog
+                _executable('balance_controller'), '--ros-args', '-p', 'use_sim_time:=true',
                 '-p', f'target_speed:={float(args.speed)!r}']))
         node = subprocess.Popen([
             _executable('bicycle_sim_node'), '--ros-args',

@@ -1,61 +1,16 @@
 """``bicycle_sim eig``: eigenvalues of the upright bicycle against speed; weave, capsize speeds.
 
-``bicycle_sim eig --speeds START:STOP:STEP [--plot FILE.png] [--json] [--bicycle FILE]``
-parses its arguments and delegates to :mod:`bicycle_sim.dynamics.stability`.
+``bicycle_sim eig --speeds START:STOP:STEP [--plot FILE] [--json] [--bicycle FILE]`` parses
+its arguments and delegates to :mod:`bicycle_sim.dynamics.stability` (``analyze``: the
+eigenvalues at each speed, and ``self_stability``: the weave and capsize speeds and the
+self-stable band, searched in [START, STOP] with the speeds as the bracketing grid).
 """
 
-import argparse
-import math
 import sys
 
-import numpy as np
-
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    png_path, report, verb_main)
+                                    figure_path, report, speeds_argument, verb_main)
 from bicycle_sim.dynamics import stability
-
-#: Most speeds one command evaluates (about 1 ms each).
-MAX_SPEEDS = 100001
-#: Largest speed [m/s] (STOP) evaluated, as the simulator's initial speeds.
-MAX_SPEED = 1000.0
-
-
-def parse_speeds(text):
-    """Argparse type: ``START:STOP:STEP`` [m/s] -> the speeds START, START+STEP, ..., <= STOP.
-
-    Needs 0 <= START < STOP <= :data:`MAX_SPEED`, STEP > 0, at most :data:`MAX_SPEEDS` speeds;
-    STOP is included when it is on the grid (to 1e-9 of a step).
-    """
-    parts = str(text).split(':')
-    if len(parts) != 3:
-        raise argparse.ArgumentTypeError(f'{text!r} is not START:STOP:STEP')
-    values = []
-    for name, part in zip(('START', 'STOP', 'STEP'), parts):
-        try:
-            value = float(part)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f'{name} {part!r} in {text!r} is not a number') \
-                from None
-        if not math.isfinite(value):
-            raise argparse.ArgumentTypeError(f'{name} {part!r} in {text!r} is not finite')
-        values.append(value)
-    start, stop, step = values
-    if start < 0:
-        raise argparse.ArgumentTypeError(f'START {parts[0]!r} in {text!r} is negative')
-    if not stop > start:
-        raise argparse.ArgumentTypeError(f'STOP {parts[1]!r} in {text!r} is not > START')
-    if stop > MAX_SPEED:
-        raise argparse.ArgumentTypeError(f'STOP {parts[1]!r} in {text!r} is more than '
-                                         f'{MAX_SPEED:g} m/s')
-    if not step > 0:
-        raise argparse.ArgumentTypeError(f'STEP {parts[2]!r} in {text!r} is not > 0')
-    count = math.floor((stop - start) / step + 1e-9) + 1
-    if count > MAX_SPEEDS:
-        raise argparse.ArgumentTypeError(f'{text!r} gives {count} speeds, more than '
-                                         f'{MAX_SPEEDS}')
-    if count < 2:
-        raise argparse.ArgumentTypeError(f'{text!r} gives fewer than 2 speeds')
-    return start + step * np.arange(count)
 
 
 def run(args):
@@ -71,16 +26,15 @@ def add_parser(subparsers):
     eig = subparsers.add_parser(
         'eig', help='eigenvalues of the upright bicycle against speed; weave, capsize speeds',
         description=__doc__.splitlines()[0])
-    eig.add_argument('--speeds', type=parse_speeds, default='0:10:0.01',
-                     metavar='START:STOP:STEP', help='speeds [m/s] (0:10:0.01); the weave and '
-                     'capsize speeds are searched in [START, STOP]')
-    eig.add_argument('--plot', type=png_path, default=None, metavar='FILE.png',
-                     help='write the Meijaard 2007 Fig. 3 style plot to this PNG file (not '
-                     'overwritten unless --force)')
+    speeds_argument(eig, '0:10:0.01', 'the eigenvalues are listed at each, the weave and '
+                    'capsize speeds searched in [START, STOP] on them')
+    eig.add_argument('--plot', type=figure_path, default=None, metavar='FILE',
+                     help='write the Meijaard 2007 Fig. 3 style plot to FILE: .png (200 dpi), '
+                     '.pdf or .svg (not overwritten unless --force)')
     add_force_argument(eig)
     eig.add_argument('--json', action='store_true',
-                     help='print the result as JSON (keys weave_speed, capsize_speed, speeds, '
-                     'eigenvalues, stable, parameters)')
+                     help='print the result as JSON (keys weave_speed, capsize_speed, '
+                     'stable_intervals, speeds, eigenvalues, stable, parameters)')
     add_bicycle_argument(eig)
     eig.set_defaults(func=run)
     return eig

@@ -7,7 +7,7 @@ Parses the arguments and checks the file without ROS, then plays it with
 import argparse
 import sys
 
-from bicycle_sim.cli.common import bounded_float, positive_float
+from bicycle_sim.cli.common import bounded_float, plain_help, positive_float
 from bicycle_sim.recording import read_mcap, RecordingError
 
 
@@ -23,7 +23,7 @@ def main(argv=None):
     parser.add_argument('--delay', type=bounded_float(0.0, 3600.0, ' s'), default=1.0,
                         help='seconds between creating the publishers and the first message, '
                         'for discovery (1.0)')
-    args = parser.parse_args(argv)
+    args = plain_help(parser).parse_args(argv)
     try:   # validate the file before starting ROS
         contents = read_mcap(args.path, decode=False)
     except RecordingError as exc:

@@ -1,15 +1,16 @@
 """``bicycle_sim stability-map``: weave and capsize speeds against one or two parameters.
 
 ``bicycle_sim stability-map --vary NAME=START:STOP:COUNT [--vary NAME=START:STOP:COUNT]
-[--speeds START:STOP:COUNT] [--bicycle FILE] [--plot FILE.png] [--force] [--json]`` parses
-its arguments and delegates to :mod:`bicycle_sim.dynamics.stability_map`.
+[--speeds START:STOP:STEP] [--bicycle FILE] [--plot FILE] [--force] [--json]`` parses its
+arguments and delegates to :mod:`bicycle_sim.dynamics.stability_map` (each point by
+:func:`bicycle_sim.dynamics.stability.self_stability`, as ``eig``).
 """
 
 import argparse
 import sys
 
 from bicycle_sim.cli.common import (add_bicycle_argument, add_force_argument, check_output,
-                                    png_path, report, verb_main)
+                                    figure_path, report, speeds_argument, verb_main)
 from bicycle_sim.dynamics import stability_map
 
 #: The verb (the module's name has an underscore, the verb a hyphen).
@@ -22,23 +23,6 @@ def parse_vary(text):
         return stability_map.parameter_range(text)
     except ValueError as exc:
         raise argparse.ArgumentTypeError(str(exc)) from None
-
-
-def parse_speeds(text):
-    """Argparse type: ``START:STOP:COUNT`` [m/s] -> (START, STOP, COUNT), checked."""
-    parts = str(text).split(':')
-    try:
-        if len(parts) != 3:
-            raise ValueError
-        start, stop, count = float(parts[0]), float(parts[1]), int(parts[2])
-    except ValueError:
-        raise argparse.ArgumentTypeError(f'{text!r} is not START:STOP:COUNT (numbers, COUNT '
-                                         'an integer; e.g. 0:10:201)') from None
-    try:
-        stability_map.speed_grid(start, stop, count)
-    except ValueError as exc:
-        raise argparse.ArgumentTypeError(f'{text!r}: {exc}') from None
-    return start, stop, count
 
 
 def run(args):
@@ -59,11 +43,11 @@ def add_parser(subparsers):
                         help='a parameter of the bicycle (the names of its file: benchmark '
                         'names for the default bicycle, e.g. c, lam, w, mB) and its COUNT '
                         'values; once or twice (a map)')
-    parser.add_argument('--speeds', type=parse_speeds, default=(0.0, 10.0, 201),
-                        metavar='START:STOP:COUNT', help='the speed range [m/s] searched and '
-                        'its bracketing grid (0:10:201)')
-    parser.add_argument('--plot', type=png_path, default=None, metavar='FILE.png',
-                        help='write the map to this PNG file (not overwritten unless --force)')
+    speeds_argument(parser, stability_map.DEFAULT_SPEEDS, 'the range searched and its '
+                    'bracketing grid')
+    parser.add_argument('--plot', type=figure_path, default=None, metavar='FILE',
+                        help='write the map to FILE: .png (200 dpi), .pdf or .svg (not '
+                        'overwritten unless --force)')
     add_force_argument(parser)
     parser.add_argument('--json', action='store_true',
                         help='print the result as JSON (keys vary, speeds, weave_speed, '

@@ -49,6 +49,27 @@ def error_message(code):
     return _ERRORS.get(code, f'error code {code}')
 
 
+#: Error codes that mean the bicycle reached the steer singularity: a fall, not a failure.
+SINGULARITY_CODES = (2, ACCURACY_LOST)
+#: What each end of a run is called (``fall_reason``) and means, in words.
+FALL_REASONS = {
+    'roll': '|roll| beyond the fall angle (fall_angle)',
+    'steer': '|steer| beyond the steer limit (steer_limit; the rolling constraints are '
+             'singular at pi/2)',
+    'singularity': 'the rolling constraints became near-singular (steer near 90 degrees, '
+                   'lower when rolled) before |steer| reached the steer limit',
+    'diverged': 'the integration failed (a numerical failure, not a fall)',
+}
+
+
+def stop_reason(error):
+    """``fall_reason`` of a run stopped by ``error`` (an IntegrationError, or its code):
+    ``'singularity'`` for :data:`SINGULARITY_CODES` (the bicycle fell at the steer
+    singularity), else ``'diverged'``."""
+    code = getattr(error, 'code', error)
+    return 'singularity' if code in SINGULARITY_CODES else 'diverged'
+
+
 class CompiledBackend:
     """The generated C library, loaded with ctypes."""
 

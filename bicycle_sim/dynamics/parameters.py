@@ -72,8 +72,10 @@ __all__ = [
     'ParameterError',
     'benchmark_to_moore',
     'bicycle_file',
+    'bicycle_path',
     'default_parameter_file',
     'load_parameters',
+    'shipped_bicycles',
     'validate_parameters',
 ]
 
@@ -115,9 +117,10 @@ def load_parameters(source: ParameterSource = None) -> dict[str, float]:
     source : None, path or mapping
         ``None`` for the built-in benchmark bicycle (:func:`default_parameter_file`); a path
         (``str`` or ``os.PathLike``) to a YAML parameter file (format in the module
-        docstring); or a mapping, either structured like a parameter file (it has a
-        ``parameterisation`` or ``parameters`` key) or flat, parameter name to value, with the
-        parameterisation inferred from the names.
+        docstring), or the name of a shipped bicycle (``'browser_jason'``,
+        :func:`bicycle_path`, :func:`shipped_bicycles`); or a mapping, either structured like
+        a parameter file (it has a ``parameterisation`` or ``parameters`` key) or flat,
+        parameter name to value, with the parameterisation inferred from the names.
 
     Returns
     -------
@@ -138,7 +141,13 @@ def load_parameters(source: ParameterSource = None) -> dict[str, float]:
         source = default_parameter_file()
     if isinstance(source, (str, os.PathLike)):
         label: str | None = os.fspath(source)
-        content, lines, problems = _read_yaml(Path(source))
+        try:
+            path = bicycle_path(source)
+        except (FileNotFoundError, ValueError):
+            raise ParameterError([f'{label}: no such file, and no shipped bicycle of that name '
+                                  f'(the shipped bicycles: {", ".join(shipped_bicycles())})'],
+                                 label) from None
+        content, lines, problems = _read_yaml(path)
         flat = False
     elif isinstance(source, Mapping):
         label, content, lines, problems = None, source, {}, []
@@ -201,19 +210,40 @@ def bicycle_file(name: str) -> Path:
     filename = name if name.endswith(('.yaml', '.yml')) else f'{name}.yaml'
     if not filename or Path(filename).name != filename:
         raise ValueError(f'bicycle file name {name!r} must be a plain file name, not a path')
-    directories = [
-        Path(__file__).resolve().parents[2] / _CONFIG_SUBDIR,
-        Path(sys.prefix) / _SHARE_SUBDIR,
-    ]
-    directories += [Path(prefix) / _SHARE_SUBDIR
-                    for prefix in os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep)
-                    if prefix]
-    tried = [directory / filename for directory in directories]
+    tried = [directory / filename for directory in _bicycle_directories()]
     for candidate in tried:
         if candidate.is_file():
             return candidate
-    raise FileNotFoundError(f'bicycle parameter file {filename!r} not found; tried:\n'
+    raise FileNotFoundError(f'bicycle parameter file {filename!r} not found (the shipped '
+                            f'bicycles: {", ".join(shipped_bicycles())}); tried:\n'
                             + '\n'.join(f'  {candidate}' for candidate in tried))
+
+
+def _bicycle_directories() -> list[Path]:
+    """The directories :func:`bicycle_file` searches, in order."""
+    directories = [Path(__file__).resolve().parents[2] / _CONFIG_SUBDIR,
+                   Path(sys.prefix) / _SHARE_SUBDIR]
+    return directories + [Path(prefix) / _SHARE_SUBDIR for prefix in
+                          os.environ.get('AMENT_PREFIX_PATH', '').split(os.pathsep) if prefix]
+
+
+def shipped_bicycles() -> list[str]:
+    """The names of the shipped bicycles (``*.yaml`` in :func:`bicycle_file`'s directories)."""
+    return sorted({path.stem for directory in _bicycle_directories() if directory.is_dir()
+                   for path in directory.glob('*.yaml')})
+
+
+def bicycle_path(value: Union[str, os.PathLike]) -> Path:
+    """The parameter file a ``bicycle`` value names: a path, or a shipped bicycle's name.
+
+    A value with a directory separator, or naming an existing file, is that file; any other
+    is the shipped bicycle of that name (:func:`bicycle_file`, e.g. ``'browser_jason'``).
+    Raises FileNotFoundError (listing the shipped bicycles) when there is neither.
+    """
+    text = os.fspath(value)
+    if os.sep in text or (os.altsep and os.altsep in text) or os.path.exists(text):
+        return Path(text)
+    return bicycle_file(text)
 
 
 def _unpack(content: Any, lines: Mapping[str, int], source: str | None

@@ -412,10 +412,11 @@ class Simulator:
     def eigenvalues(self, speed):
         """Eigenvalues of the upright roll-steer dynamics at the given speed [m/s].
 
-        The eigenvalues of the state matrix A of :meth:`linear_model` (not computing B).
-        Returned sorted by real part, then imaginary part.
+        The eigenvalues of the state matrix A of :meth:`linear_model` (not computing B), at any
+        |speed| <= :data:`MAX_SPEED` (negative: ridden backwards), sorted by real, imaginary part.
         """
-        return linearisation.sorted_eigenvalues(self._state_matrix(_finite('speed', speed)))
+        speed = _finite('speed', speed, MAX_SPEED, ' m/s')
+        return linearisation.sorted_eigenvalues(self._state_matrix(speed))
 
     def linear_model(self, speed):
         """Return (A 4x4, B 4x2) of the upright roll-steer dynamics at forward ``speed`` [m/s].
@@ -426,9 +427,9 @@ class Simulator:
         complex-step differentiation of the nonlinear model; B the response of the
         accelerations to unit torques (they are affine in the torques).  Both are exact to
         rounding error (:mod:`bicycle_sim.dynamics.linearisation`).  The simulator's state is
-        not changed.
+        not changed.  |speed| <= :data:`MAX_SPEED` (ValueError otherwise).
         """
-        speed = _finite('speed', speed)
+        speed = _finite('speed', speed, MAX_SPEED, ' m/s')
         A = self._state_matrix(speed)
         y, _, q, _ = self._initial_state(speed)   # upright, straight ahead
         B = linearisation.input_matrix(lambda T: self._accelerations_at(y, q, T))

@@ -25,8 +25,17 @@ ENV_ID = 'bicycle_sim/BicycleBalance-v0'
 
 
 def register_envs():
-    """Register :data:`ENV_ID` with Gymnasium (nothing if it is registered already)."""
-    import gymnasium
+    """Register :data:`ENV_ID` with Gymnasium (nothing if it is registered already).
+
+    Without Gymnasium: :class:`~bicycle_sim.errors.MissingDependencyError` (an ImportError)
+    naming the optional group gym.
+    """
+    try:
+        import gymnasium
+    except ImportError as exc:
+        from bicycle_sim.errors import missing_dependency
+        raise missing_dependency('bicycle_sim.envs (the Gymnasium environments)', 'gym',
+                                 exc) from None
     if ENV_ID in gymnasium.registry:
         return
     gymnasium.register(

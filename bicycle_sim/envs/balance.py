@@ -30,13 +30,18 @@ Each control period takes ``control_period / dt`` calls of ``Simulator.step(1)``
 fall check after each: the same steps and the same numbers as a member of the batch engine.
 """
 
-import gymnasium
 import numpy as np
 
 from bicycle_sim.dynamics.names import ROLL, STEER
 from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.envs.config import task_config
-from bicycle_sim.errors import IntegrationError
+from bicycle_sim.errors import IntegrationError, missing_dependency
+
+try:
+    import gymnasium
+except ImportError as exc:
+    raise missing_dependency('bicycle_sim.envs (the Gymnasium environments)', 'gym',
+                             exc) from None
 
 __all__ = ['BicycleBalanceEnv']
 

@@ -16,13 +16,19 @@ environment's ``reset()`` without a seed does.  ``reset(seed=s)`` seeds member i
 (a list gives each member its seed), as Gymnasium's vector environments do.
 """
 
-import gymnasium
-from gymnasium.vector import AutoresetMode
-from gymnasium.vector.utils import batch_space
 import numpy as np
 
 from bicycle_sim.dynamics.batch import BatchSimulator
 from bicycle_sim.envs.config import INITIAL_NAMES, task_config
+from bicycle_sim.errors import missing_dependency
+
+try:
+    import gymnasium
+    from gymnasium.vector import AutoresetMode
+    from gymnasium.vector.utils import batch_space
+except ImportError as exc:
+    raise missing_dependency('bicycle_sim.envs (the Gymnasium environments)', 'gym',
+                             exc) from None
 
 __all__ = ['BicycleBalanceVectorEnv']
 

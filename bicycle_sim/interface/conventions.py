@@ -57,14 +57,14 @@ import numpy as np
 from bicycle_sim.dynamics import names
 
 __all__ = [
-    'JOINT_COMMANDS', 'JOINT_NAMES', 'S', 'STATE_NAMES', 'STATE_SIGNS',
-    'base_rotation', 'base_twist', 'commands_from_torques', 'cylinder_between',
-    'initial_conditions_to_moore', 'joint_command_values', 'joint_efforts', 'joint_positions',
-    'joint_velocities', 'position_to_ros', 'quaternion_from_rotation',
+    'JOINT_COMMANDS', 'JOINT_NAMES', 'S', 'SIGN_NAMES', 'SIGNS', 'STATE_NAMES', 'STATE_SIGNS',
+    'TORQUE_NAMES', 'base_rotation', 'base_twist', 'check_signs', 'commands_from_torques',
+    'cylinder_between', 'initial_conditions_to_moore', 'joint_command_values', 'joint_efforts',
+    'joint_positions', 'joint_velocities', 'position_to_ros', 'quaternion_from_rotation',
     'rear_frame_angular_velocity',
     'rot_x', 'rot_y', 'rot_z', 'rotation_from_quaternion', 'rotation_to_ros',
-    'state_efforts', 'state_to_ros', 'torques_from_commands', 'wheel_marker_rotation',
-    'yaw_roll_pitch',
+    'signed_state', 'signed_torques', 'state_efforts', 'state_names', 'state_to_ros',
+    'torques_from_commands', 'wheel_marker_rotation', 'yaw_roll_pitch',
 ]
 
 #: The change of frame between Moore's N (z down) and the ROS odom frame (z up).
@@ -329,3 +329,62 @@ def wheel_marker_rotation(wheel_rotation_ros):
     marker's local x stays the wheel's x (the cylinder turns with the wheel).
     """
     return np.asarray(wheel_rotation_ros, dtype=float) @ rot_x(-math.pi / 2.0)
+
+
+# ------------------------------------------------------------------------------------------
+# the sign convention of the user surface (summaries, analysis, DataFrames, figures)
+
+#: The sign conventions a user may ask for: ``'rep103'`` (the package's, every topic's and
+#: every CLI input's: y left, yaw, steer and their rates positive to the left, forward
+#: wheel rolling positive, the command topics' torque signs) and ``'model'`` (Moore 2012,
+#: z down: y right, yaw and steer positive to the right, T6 positive brakes).
+SIGNS = ('rep103', 'model')
+#: How each convention is named in text, labels and JSON.
+SIGN_NAMES = {'rep103': 'REP-103', 'model': 'model (Moore 2012)'}
+#: The torques (T4, T6, T7) as columns: REP-103 uses the command topics' names and signs.
+TORQUE_NAMES = {'rep103': ('roll_torque', 'rear_wheel_torque', 'steer_torque'),
+                'model': ('T4', 'T6', 'T7')}
+_TORQUE_SIGN_VECTOR = np.array([1.0, -1.0, -1.0])
+
+
+def check_signs(signs):
+    """Return ``signs`` if it is one of :data:`SIGNS`; else ValueError saying what is allowed."""
+    if signs not in SIGNS:
+        raise ValueError(f"signs must be 'rep103' (REP-103, the default: y, yaw and steer "
+                         f"positive to the left) or 'model' (Moore 2012: positive to the "
+                         f'right), got {signs!r}')
+    return signs
+
+
+def state_names(signs):
+    """The 16 names of the coordinates and speeds in a convention: REP-103 the ``state``
+    topic's (``x`` .. ``front_wheel``, ``x_rate`` .. ``front_wheel_rate``), model Moore's own
+    symbols (``q1`` .. ``q8``, ``u1`` .. ``u8``), so that a column or a key says which."""
+    if check_signs(signs) == 'model':
+        return tuple(f'q{i}' for i in range(1, 9)) + tuple(f'u{i}' for i in range(1, 9))
+    return STATE_NAMES + tuple(f'{name}_rate' for name in STATE_NAMES)
+
+
+def signed_state(q, u, signs):
+    """{name: value} of the coordinates q1..q8 and speeds u1..u8 (Moore, arrays ``(..., 8)``;
+    floats for one state) in ``signs`` (names of :func:`state_names`; REP-103 values are
+    ``STATE_SIGNS`` times the model's, as on the ``state`` topic)."""
+    q, u = np.asarray(q, dtype=float), np.asarray(u, dtype=float)
+    if check_signs(signs) == 'rep103':
+        q, u = q * _STATE_SIGN_VECTOR, u * _STATE_SIGN_VECTOR
+    values = [q[..., i] for i in range(8)] + [u[..., i] for i in range(8)]
+    if q.ndim == 1:   # one state: floats
+        values = [float(v) for v in values]
+    return dict(zip(state_names(signs), values))
+
+
+def signed_torques(torques, signs):
+    """{name: value} of the torques (T4, T6, T7) [N m] (Moore, an array ``(..., 3)``) in
+    ``signs`` (:data:`TORQUE_NAMES`; REP-103 the command topics' signs: T4, -T6, -T7)."""
+    torques = np.asarray(torques, dtype=float)
+    if check_signs(signs) == 'rep103':
+        torques = torques * _TORQUE_SIGN_VECTOR
+    values = [torques[..., i] for i in range(3)]
+    if torques.ndim == 1:
+        values = [float(v) for v in values]
+    return dict(zip(TORQUE_NAMES[signs], values))

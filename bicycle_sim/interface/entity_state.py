@@ -9,11 +9,16 @@ acceleration is their time derivative along q' = u, u' = the accelerations, comp
 complex step (exact to rounding): :func:`base_twist` is written in NumPy so that it takes
 complex q and u.
 
-:func:`solve_state` inverts it: position, yaw and roll from the pose, the forward speed and
-roll rate from the twist; the steer angle, steer rate and wheel angles are kept, the pitch and
-the dependent speeds solved from the constraints.  What the constraints fix (the axle height
-rr cos(roll), the pitch, the yaw and pitch rates, the axle's sideways and vertical velocity)
-must be given as they follow, within :data:`TOLERANCE`; otherwise ValueError names it.
+:func:`solve_state` inverts it: x, y, yaw and roll from the pose, the forward speed and roll
+rate from the twist; the steer angle, steer rate and wheel angles are kept, the pitch, the
+height and the dependent speeds solved from the constraints.  Yaw and roll are those of
+base_link's y axis (the rear axle), which the pitch (a rotation about that axis) leaves
+alone, so they are exact whatever pitch is given.  The pose's z and pitch, which nobody can
+know without solving the constraints, are replaced by the solved ones when they are within
+:data:`HEIGHT_TOLERANCE` and :data:`PITCH_TOLERANCE` of them (a pose further off is not one of
+the bicycle on its wheels: ValueError).  The twist's entries the constraints fix (the yaw and
+pitch rates, the axle's sideways and vertical velocity) must be given as they follow, within
+:data:`TOLERANCE`; otherwise ValueError names it.
 """
 
 import math
@@ -23,9 +28,16 @@ import numpy as np
 from bicycle_sim.dynamics import names as n
 from bicycle_sim.interface import conventions as rc
 
-#: What solve_state compares with what the constraints give: m, rad, m/s, rad/s, and the
+#: What solve_state compares with what the constraints give: m/s, rad/s of the twist, and the
 #: quaternion's norm from 1.
 TOLERANCE = 1e-6
+#: How far [m] the pose's z may be from the solved rear axle height rr cos(roll).
+HEIGHT_TOLERANCE = 0.1
+#: How far [rad] the pose's pitch (about base_link's y) may be from the solved one: above the
+#: largest base_link pitch within the default fall limits (0.14 rad at roll 0.785, steer 1.4),
+#: so a pose built from yaw and roll alone (pitch 0) is always taken, and below the rear frame
+#: pitch of ``state`` (0.314 upright), a frame mistaken for base_link's.
+PITCH_TOLERANCE = 0.25
 _SV = np.array([1.0, -1.0, -1.0])   # Moore N <-> ROS odom (conventions.S)
 
 
@@ -68,10 +80,10 @@ def solve_state(scratch, q, u, position, quaternion, linear, angular, rr, nomina
     if not abs(roll) < math.pi / 2.0:
         raise ValueError(f'the roll {roll:.9g} rad of pose.orientation must be in (-pi/2, pi/2)')
     height = rr * math.cos(roll)
-    if abs(position[2] - height) > TOLERANCE:
+    if abs(position[2] - height) > HEIGHT_TOLERANCE:
         raise ValueError(f'pose.position.z = {position[2]:.9g} m, but the rear axle of a wheel on '
                          f'the ground at roll {roll:.9g} rad is at rr cos(roll) = {height:.9g} m '
-                         f'(give that within {TOLERANCE:g} m)')
+                         f'(z is solved: give it within {HEIGHT_TOLERANCE:g} m of that)')
     q, u = np.array(q, dtype=float), np.array(u, dtype=float)
     q[n.YAW] += math.remainder(-yaw - q[n.YAW], 2.0 * math.pi)   # the nearest turn
     q[n.ROLL] = roll
@@ -94,11 +106,11 @@ def solve_state(scratch, q, u, position, quaternion, linear, angular, rr, nomina
         raise ValueError('the forward speed cannot be set in this configuration')
     qs, us, _ = trial((np.dot(linear, heading) - f0) / (f1 - f0))
     expected = nominal_pitch - qs[n.PITCH]
-    if abs(math.remainder(pitch - expected, 2.0 * math.pi)) > TOLERANCE:
-        raise ValueError(f'the pitch {pitch:.9g} rad of pose.orientation is not the one of the '
-                         f'wheels on the ground at roll {roll:.9g} rad and steer '
-                         f'{-qs[n.STEER]:.9g} rad: {expected:.9g} rad (give that within '
-                         f'{TOLERANCE:g} rad)')
+    if abs(math.remainder(pitch - expected, 2.0 * math.pi)) > PITCH_TOLERANCE:
+        raise ValueError(f'the pitch {pitch:.9g} rad of pose.orientation (about base_link y) is '
+                         f'far from the one of the wheels on the ground at roll {roll:.9g} rad '
+                         f'and steer {-qs[n.STEER]:.9g} rad: {expected:.9g} rad (the pitch is '
+                         f'solved: give it within {PITCH_TOLERANCE:g} rad of that)')
     moving = base_twist(qs, us, rr)[0]
     if np.max(np.abs(moving - linear)) > TOLERANCE:
         raise ValueError(f'twist.linear {np.round(linear, 9).tolist()} m/s has a sideways or '

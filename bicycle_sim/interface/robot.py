@@ -9,7 +9,7 @@ contact point is not: it moves round the wheel as the frame pitches), so every o
 a fixed offset and one named joint from its parent and no pitch joint is needed::
 
     base_link --rear_wheel_joint (continuous, -q6 about y)--> rear_wheel
-    base_link --steer_joint (continuous, -q7 about z = the steer axis, up)--> front_frame
+    base_link --steer_joint (revolute, -q7 about z = the steer axis, up)--> front_frame
     front_frame --front_wheel_joint (continuous, -q8 about y)--> front_wheel
     base_link --fixed--> rear_frame_mass_centre      (the rear frame C at co)
     front_frame --fixed--> front_frame_mass_centre   (the front frame E at eo)
@@ -22,6 +22,12 @@ components ``S Ry(p0) v``; one with front frame (E) components v has front_frame
 root link's inertia and warns about it): the rear frame's mass and inertia are on
 ``rear_frame_mass_centre``, in the C axes at co, so every ``ixx..izz`` is a parameter (or its
 negative: ``ixz = -ic31``).  Numbers are written with ``repr`` (shortest exact round trip).
+
+``steer_joint`` is revolute with the limits the simulation applies: position +/- the
+``steer_limit`` setting (beyond it a run ends as a fall), effort the ``max_steer_torque``
+setting (commands are clamped to it); URDF requires a velocity limit as well, and the model
+has none: it is :data:`STEER_RATE_LIMIT`, the bound of the ``initial_steer_rate`` setting, which
+robot_state_publisher, RViz and Foxglove do not use.
 """
 
 import math
@@ -33,6 +39,7 @@ import numpy as np
 from bicycle_sim.dynamics import names
 from bicycle_sim.dynamics.tables import MOORE_PARAMETERS
 from bicycle_sim.interface import conventions as rc
+from bicycle_sim.interface.settings import SPECS
 
 ROBOT_NAME = 'bicycle'
 #: The root link's default name (the node's base_frame_id setting may rename it).
@@ -65,18 +72,22 @@ MATERIALS = {
 #: Wheel width, frame tube diameter [m] (as the markers); shortest drawn tube [m].
 WHEEL_WIDTH, TUBE_DIAMETER, MIN_LENGTH = 0.04, 0.03, 1e-3
 _AXES = {'x': (1.0, 0.0, 0.0), 'y': (0.0, 1.0, 0.0), 'z': (0.0, 0.0, 1.0)}
+#: The steer joint's URDF velocity limit [rad/s] (URDF requires one; the model has none): the
+#: largest initial steer rate the settings accept.
+STEER_RATE_LIMIT = float(SPECS['initial_steer_rate'].range[1])
 
 
 class Joint(NamedTuple):
     """A URDF joint: the child's frame is ``origin(xyz, rpy) * rotation(axis, position)``."""
 
     name: str
-    kind: str                           # 'continuous' or 'fixed'
+    kind: str                           # 'continuous', 'revolute' or 'fixed'
     parent: str
     child: str
     xyz: tuple[float, float, float]
     rpy: tuple[float, float, float]
     axis: tuple[float, float, float] | None
+    limit: tuple[float, float, float, float] | None = None   # lower, upper, effort, velocity
 
 
 class Inertial(NamedTuple):
@@ -130,9 +141,12 @@ class RobotModel:
     the pitch of the upright bicycle steered straight (``Simulator().q[PITCH]``), and
     ``base_link`` the root link's name: every method uses that one name.  ``imu_position``
     (x, y, z) [m] in base_link: the IMU's fixed link ``imu_link`` there (None: no IMU).
+    ``steer_limit`` [rad] and ``steer_effort`` [N m]: the steer joint's limits (the settings
+    ``steer_limit`` and ``max_steer_torque``; their defaults if None).
     """
 
-    def __init__(self, parameters, nominal_pitch, base_link=BASE_LINK, imu_position=None):
+    def __init__(self, parameters, nominal_pitch, base_link=BASE_LINK, imu_position=None,
+                 steer_limit=None, steer_effort=None):
         missing = [name for name in MOORE_PARAMETERS if name not in parameters]
         if missing:
             raise ValueError(f'parameters lack {", ".join(missing)}')
@@ -145,6 +159,12 @@ class RobotModel:
         if not math.isfinite(self.nominal_pitch):
             raise ValueError(f'nominal_pitch must be finite, got {nominal_pitch!r}')
         self.base_link = base_link
+        limit = float(SPECS['steer_limit'].default if steer_limit is None else steer_limit)
+        effort = float(SPECS['max_steer_torque'].default if steer_effort is None
+                       else steer_effort)
+        if not (0.0 < limit <= math.pi and 0.0 <= effort < math.inf):
+            raise ValueError(f'steer_limit must be in (0, pi] rad and steer_effort finite and '
+                             f'>= 0 N m, got {steer_limit!r}, {steer_effort!r}')
         p, p0 = self.parameters, self.nominal_pitch
         #: Base_link components of a vector with rear frame (C) components: S Ry(p0).
         self.rear_to_base = rc.S @ rc.rot_y(p0)
@@ -157,8 +177,8 @@ class RobotModel:
         self.joints = (
             Joint(MOVING_JOINTS[0], 'continuous', base_link, REAR_WHEEL, zero, rear_axes,
                   _AXES['y']),
-            Joint(MOVING_JOINTS[1], 'continuous', base_link, FRONT_FRAME, _tuple(ce),
-                  rear_axes, _AXES['z']),
+            Joint(MOVING_JOINTS[1], 'revolute', base_link, FRONT_FRAME, _tuple(ce),
+                  rear_axes, _AXES['z'], (-limit, limit, effort, STEER_RATE_LIMIT)),
             Joint(MOVING_JOINTS[2], 'continuous', FRONT_FRAME, FRONT_WHEEL, _tuple(fo), zero,
                   _AXES['y']),
             Joint(FIXED_JOINTS[0], 'fixed', base_link, REAR_FRAME_MASS_CENTRE, _tuple(co),
@@ -176,14 +196,21 @@ class RobotModel:
             self.visuals[IMU_LINK] = [Visual('box', (0.03, 0.02, 0.01), zero, zero, 'imu')]
 
     @classmethod
-    def of(cls, sim, base_link=BASE_LINK, imu_position=None):
+    def of(cls, sim, base_link=BASE_LINK, imu_position=None, steer_limit=None,
+           steer_effort=None):
         """The model of a Simulator that is upright and steered straight (as constructed)."""
         q = sim.q
         if q[names.ROLL] != 0.0 or q[names.STEER] != 0.0:
             raise ValueError('RobotModel.of needs the simulator upright and steered straight '
                              f'(roll {q[names.ROLL]!r}, steer {q[names.STEER]!r} rad): its '
                              'pitch is the nominal pitch')
-        return cls(sim.parameters, q[names.PITCH], base_link, imu_position)
+        return cls(sim.parameters, q[names.PITCH], base_link, imu_position, steer_limit,
+                   steer_effort)
+
+    def with_steer_limits(self, steer_limit, steer_effort):
+        """The same model with other steer joint limits (a live change of the settings)."""
+        return RobotModel(self.parameters, self.nominal_pitch, self.base_link,
+                          self.imu_position, steer_limit, steer_effort)
 
     @property
     def links(self):
@@ -354,5 +381,9 @@ def _joint_xml(joint):
              f'    {_origin(joint.xyz, joint.rpy)}']
     if joint.axis is not None:
         lines.append(f'    <axis xyz="{_vec(joint.axis)}"/>')
+    if joint.limit is not None:
+        lower, upper, effort, velocity = joint.limit
+        lines.append(f'    <limit lower="{_num(lower)}" upper="{_num(upper)}" '
+                     f'effort="{_num(effort)}" velocity="{_num(velocity)}"/>')
     lines.append('  </joint>')
     return lines

@@ -16,6 +16,7 @@ from bicycle_sim.sensors.devices import SensorConfig
 
 _PI = math.pi
 _SENSOR = SensorConfig()
+_FRAME_ID = 'a tf2 frame id: no leading "/", no white space'
 
 
 class SettingSpec(NamedTuple):
@@ -26,6 +27,9 @@ class SettingSpec(NamedTuple):
     description: str          # with unit and sign convention
     range: tuple = None       # (from, to) inclusive, for numbers
     read_only: bool = False
+    #: What the range cannot say (a fixed set of values, a relation to other settings): the
+    #: descriptor's additional_constraints, which ``ros2 param describe`` prints.
+    constraints: str = ''
 
 
 #: Every setting of the simulator node.  Initial conditions use REP-103 signs (see
@@ -34,21 +38,24 @@ SETTINGS = (
     SettingSpec('rate_hz', 1000, 'Integration rate [Hz]; the fixed step is 1/rate_hz s.',
                 (10, 100000), read_only=True),
     SettingSpec('publish_rate_hz', 100.0, 'Publication rate [Hz] of joint_states, pose, odom, '
-                'state, markers and /clock; rate_hz / publish_rate_hz must be an integer.',
-                (0.1, 100000.0)),
+                'state, markers and /tf; rate_hz / publish_rate_hz must be an integer.',
+                (0.1, 100000.0), constraints='rate_hz / publish_rate_hz must be an integer'),
     SettingSpec('real_time_factor', 1.0, 'Simulation seconds per wall-clock second [-]; '
                 '0 = as fast as possible.', (0.0, 1000.0)),
     SettingSpec('bicycle', 'benchmark', 'Bicycle parameter file: a path to a YAML file, or '
                 'the name of one shipped in share/bicycle_sim/config/bicycles (benchmark, '
-                'benchmark_moore).', read_only=True),
+                'benchmark_moore, and the measured ones such as browser_jason: bicycle_sim '
+                'bicycles lists them).', read_only=True,
+                constraints='a path to a YAML bicycle file, or the name of a shipped one'),
     SettingSpec('initial_speed', 4.6, 'Initial forward speed of the rear contact point '
                 '[m/s] (applied at start-up and on reset).', (-50.0, 50.0)),
     SettingSpec('initial_roll', 0.0, 'Initial roll [rad], about x forward: positive leans '
-                'right.', (-1.5, 1.5)),
+                'right.', (-1.5, 1.5), constraints='|initial_roll| < fall_angle'),
     SettingSpec('initial_roll_rate', 0.5, 'Initial roll rate [rad/s], positive leaning '
                 'right.', (-50.0, 50.0)),
     SettingSpec('initial_steer', 0.0, 'Initial steer_joint angle [rad], about the steer axis '
-                'pointing up: positive steers left.', (-1.5, 1.5)),
+                'pointing up: positive steers left.', (-1.5, 1.5),
+                constraints='|initial_steer| < steer_limit'),
     SettingSpec('initial_steer_rate', 0.0, 'Initial steer_joint rate [rad/s], positive '
                 'steering left.', (-50.0, 50.0)),
     SettingSpec('initial_yaw', 0.0, 'Initial heading [rad] in odom, about z up: positive '
@@ -72,17 +79,22 @@ SETTINGS = (
                 'accuracy check of the integrator may stop the run first (an integration error).',
                 (0.01, _PI)),
     SettingSpec('on_fall', 'stop', 'What a fall does: "stop" (the bicycle stops until '
-                'reset; with a duration the run ends there) or "reset" (back to the initial '
-                'conditions at once).'),
-    SettingSpec('publish_clock', False, 'Publish the simulation time on /clock '
-                '(rosgraph_msgs/Clock) at publish_rate_hz.', read_only=True),
+                'reset, the simulation reports STATE_PAUSED; with a duration the run ends '
+                'there) or "reset" (back to the initial conditions at once).',
+                constraints='one of: stop, reset'),
+    SettingSpec('publish_clock', True, 'Publish the simulation time on /clock '
+                '(rosgraph_msgs/Clock) before every message stamped later (every publication '
+                'and sensor reading), so that nodes with use_sim_time follow it; false: no '
+                '/clock.', read_only=True),
     SettingSpec('frame_id', 'odom', 'Fixed frame of pose, odom, markers and /tf.',
-                read_only=True),
+                read_only=True, constraints=_FRAME_ID),
     SettingSpec('base_frame_id', 'base_link', 'Child frame of odom: the rear frame at the '
-                'rear wheel centre (the root link of robot_description).', read_only=True),
+                'rear wheel centre (the root link of robot_description).', read_only=True,
+                constraints=_FRAME_ID),
     SettingSpec('frame_prefix', '', 'Prefix of every frame id published (e.g. "bike1/"), so '
                 'bicycles in separate namespaces have separate TF trees; the URDF keeps '
-                'unprefixed link names, as robot_state_publisher does.', read_only=True),
+                'unprefixed link names, as robot_state_publisher does.', read_only=True,
+                constraints='empty, or ' + _FRAME_ID),
     SettingSpec('foxglove_port', 0, 'TCP port [-] of a Foxglove WebSocket server serving the '
                 'topics live (the Foxglove app: Open connection, ws://ADDRESS:PORT); 0 = off.',
                 (0, 65535), read_only=True),
@@ -97,7 +109,7 @@ SETTINGS = (
     SettingSpec('lockstep', False, 'With real_time_factor 0: after each publication wait '
                 'until every torque topic that has a publisher has answered (or '
                 'lockstep_timeout), so simulator and controller run as one deterministic '
-                'program.', read_only=True),
+                'program.', read_only=True, constraints='true only with real_time_factor 0.0'),
     SettingSpec('lockstep_timeout', 1.0, 'Longest wait [s] of wall time for the answers in '
                 'lockstep; a timeout is counted (diagnostics) and the run goes on.',
                 (0.001, 3600.0)),
@@ -106,12 +118,14 @@ SETTINGS = (
 ) + (
     # The simulated sensors (bicycle_sim.sensors; defaults and their sources in
     # bicycle_sim/sensors/devices.py): imu and sensors/joint_states, imu_link on /tf_static.
-    SettingSpec('sensors', False, 'Simulate the sensors: publish imu (sensor_msgs/Imu, '
-                'imu_link) and sensors/joint_states (the joint encoders).', read_only=True),
+    SettingSpec('sensors', False, 'Simulate the sensors: publish imu/data_raw '
+                '(sensor_msgs/Imu, imu_link) and sensors/joint_states (the joint encoders).',
+                read_only=True),
     SettingSpec('sensor_seed', _SENSOR.sensor_seed, 'Seed [-] of the sensor noise: the same '
                 'seed and run give the same readings.', (0, 2**31 - 1), read_only=True),
     SettingSpec('imu_rate_hz', _SENSOR.imu_rate_hz, 'IMU output rate [Hz]; rate_hz / '
-                'imu_rate_hz must be an integer.', (0.1, 100000.0), read_only=True),
+                'imu_rate_hz must be an integer.', (0.1, 100000.0), read_only=True,
+                constraints='rate_hz / imu_rate_hz must be an integer'),
     SettingSpec('imu_latency', _SENSOR.imu_latency, 'IMU latency [s]: a reading taken at '
                 'step k (stamped then) is published at step k + latency rate_hz (whole steps).',
                 (0.0, 10.0), read_only=True),
@@ -136,7 +150,8 @@ SETTINGS = (
 ) + (
     SettingSpec('encoder_rate_hz', _SENSOR.encoder_rate_hz, 'Encoder output rate [Hz] of '
                 'sensors/joint_states; rate_hz / encoder_rate_hz must be an integer.',
-                (0.1, 100000.0), read_only=True),
+                (0.1, 100000.0), read_only=True,
+                constraints='rate_hz / encoder_rate_hz must be an integer'),
     SettingSpec('encoder_latency', _SENSOR.encoder_latency, 'Encoder latency [s] (whole '
                 'steps), as imu_latency.', (0.0, 10.0), read_only=True),
     SettingSpec('encoder_wheel_counts', _SENSOR.encoder_wheel_counts, 'Resolution of the '

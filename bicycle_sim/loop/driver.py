@@ -25,10 +25,13 @@
 
 :meth:`Driver.statistics` counts as ``steps`` the steps integrated (``loop.steps_taken``);
 ``ticks`` are the ticks of the fixed-rate grid run, which go on while nothing moves (paused,
-fallen) to publish the frozen state in real time, and which the lateness statistics are about.
+fallen), and which the lateness statistics are about.
 
-While nothing moves at ``real_time_factor == 0`` (paused, fallen) it publishes at the
-publication rate of the wall clock, so subscribers still see the frozen state.
+While nothing moves at ``real_time_factor == 0`` (paused, fallen) it calls the publication
+hook at the publication rate of the wall clock, as the ticks do in real time: the node
+publishes only what a clock that has not been published yet shows (the frozen state once,
+the state after a reset of the clock to 0), never the same stamp again
+(:mod:`bicycle_sim.ros.publication`).
 """
 
 import collections
@@ -63,18 +66,21 @@ class Lockstep:
 
     The Float64 topics carry no stamp: the first command on each after a publication answers
     it.  That holds once no answer to an earlier publication is in flight: :meth:`drain` (at
-    every resume, when the frozen state has been published at the wall rate and answered many
-    times) waits until the Float64 commands stop coming.  A timeout breaks that order until the
-    next drain (it is counted and reported).  Stamped answers need no drain: the first period
-    after a resume publishes a later stamp than the frozen state's, so a late answer to that
-    is stale.  (So the balance controller's watchdog, which sends stamped zero torques every
-    0.1 s while it gets no input, does not keep a resume waiting.)
+    every resume: the frozen state was published once, and a controller that started while
+    paused got it latched and answered it, perhaps just before the resume) waits until the
+    Float64 commands stop coming.  A timeout breaks that order until the next drain (it is
+    counted and reported).  Stamped answers need no drain: the first period after a resume
+    publishes a later stamp than the frozen state's, so a late answer to that is stale.  (So
+    the balance controller's watchdog, which sends stamped zero torques every 0.1 s while it
+    gets no input, does not keep a resume waiting.)  While nothing moves no state is published
+    and the node calls :meth:`refresh` instead, so that :attr:`publishers` says who will be
+    waited for once it moves.
     """
 
     #: The command topic whose answers are matched by their stamp.
     STAMPED = JOINT_COMMAND_TOPIC
     #: A resume waits until no Float64 command has come for this long [s] of wall time (at
-    #: most DRAIN_LIMIT): the answers to the frozen states published while paused are all in.
+    #: most DRAIN_LIMIT): the answers to the frozen state (published once, latched) are in.
     DRAIN_QUIET = 0.1
     DRAIN_LIMIT = 2.0
     #: A period ends at the latest this long [s] after an answer it accepted, received or not.
@@ -119,6 +125,12 @@ class Lockstep:
                 if left > 0:
                     waiting[name] = left
             self._waiting = waiting
+
+    def refresh(self):
+        """Ask for the command publishers again (:attr:`publishers`), waiting for nothing."""
+        sources = self._sources()
+        with self._cond:
+            self.publishers = dict(sources)
 
     def accepts(self, stamp_ns):
         """Whether a stamped command stamped ``stamp_ns`` answers a message of this period
@@ -339,7 +351,7 @@ class Driver:
             running = loop.running
             if running and not self._was_running:   # resumed (or reset after a fall)
                 if self.lockstep is not None:
-                    self.lockstep.drain(self.stop)   # the answers to the frozen states in
+                    self.lockstep.drain(self.stop)   # the answers to the frozen state in
                 # Real time goes on from now: a lag that built up while nothing moved (a
                 # loaded machine at start-up, a slow reset) is not caught up in a burst.
                 scheduler.restart(time.monotonic())
@@ -349,7 +361,8 @@ class Driver:
                 continue
             if running:
                 n = loop.ticks_to_publication()
-            else:   # as fast as possible, but nothing to step: publish at the wall rate
+            else:   # as fast as possible, but nothing to step: at the wall rate, the node
+                # publishes what changed (a reset of the clock), never a stamp again
                 self.stop.wait(loop.publish_ratio / loop.rate_hz)
                 loop.phase = 0
                 loop.on_publish()

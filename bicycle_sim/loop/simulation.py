@@ -61,7 +61,7 @@ import threading
 from bicycle_sim.dynamics.names import ROLL, STEER, STEER_RATE
 from bicycle_sim.errors import IntegrationError
 from bicycle_sim.interface import conventions, settings as st
-from bicycle_sim.loop.clock import ns_from_s, StepClock
+from bicycle_sim.loop.clock import ns_from_s, s_from_ns, StepClock
 from bicycle_sim.loop.commands import NAMES, TorqueCommands
 
 
@@ -157,6 +157,17 @@ class SimulationLoop:
         """True while the bicycle stays stopped until a reset: fallen (``on_fall: stop``, or
         the reset after the fall failed) or diverged."""
         return self.fallen or self.diverged
+
+    @property
+    def stop_reason(self):
+        """Why the bicycle stays stopped until a reset, in words (None while it does not)."""
+        at = f'at clock {s_from_ns(self.clock_ns):.3f} s'
+        if self.diverged:
+            return f'the bicycle has diverged (the integration failed {at}: {self.error})'
+        if self.fallen:
+            return (f'the bicycle has fallen ({at}: '
+                    f'{self.fall_text(float(self.sim.q[ROLL]))})')
+        return None
 
     @property
     def status(self):
@@ -255,10 +266,10 @@ class SimulationLoop:
         with self.lock:
             if n < 1:
                 raise ValueError(f'steps must be at least 1, got {n}')
+            if self.stopped:   # also when not paused: the fall stopped the clock
+                raise ValueError(f'{self.stop_reason}: reset it first')
             if not self.paused:
                 raise ValueError('the simulation is playing: steps are taken only when paused')
-            if self.fallen or self.diverged:
-                raise ValueError(f'the bicycle has {self.status}: reset it first')
             if self.granting:
                 raise ValueError(f'{self.granted} steps of an earlier request are still to '
                                  'be taken: wait for them or cancel them')

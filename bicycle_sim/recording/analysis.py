@@ -1,21 +1,26 @@
 """Summaries and plots of recorded runs (``bicycle_sim analyze``); ROS-free."""
 
 import math
-import pathlib
 
 import numpy as np
 
-from bicycle_sim.dynamics.names import COORDINATES, SPEEDS
+from bicycle_sim.dynamics.backend import FALL_REASONS
+from bicycle_sim.interface import conventions as rc
 from bicycle_sim.interface.topics import EVENTS_TOPIC
 from bicycle_sim.loop.clock import s_from_ns
-from bicycle_sim.recording import runs
+from bicycle_sim.recording import figures, runs
 
 
-def summarize(run):
+def summarize(run, signs='rep103'):
     """Summary of a run (a :class:`bicycle_sim.recording.runs.Run`) as a JSON-ready dict.
 
-    Keys: duration_s, distance_m, min_speed_m_s, max_speed_m_s, max_abs_roll_rad,
-    max_abs_steer_rad, fell, fall_time_s, max_holonomic_residual_m,
+    Keys: signs (the convention of ``final``: 'rep103', the default, or 'model'), final (the
+    last recorded state, keyed as :func:`bicycle_sim.interface.conventions.state_names`:
+    x .. front_wheel_rate in REP-103 signs, q1 .. u8 in model signs), final_speed_m_s,
+    duration_s, distance_m, min_speed_m_s, max_speed_m_s, max_abs_roll_rad,
+    max_abs_steer_rad, fell, fall_time_s, fall_reason ('roll', 'steer', 'singularity',
+    'diverged' or None: :func:`bicycle_sim.recording.figures.fall_of`), fall_reason_text,
+    max_holonomic_residual_m,
     max_nonholonomic_residual_m_s, torque_free, energy_relative_change (only when no torque
     acted), samples, complete, note, damaged_messages (skipped as damaged: the numbers are
     from the intact messages only), resets, pauses, settings_changes, events_recorded.
@@ -28,8 +33,11 @@ def summarize(run):
     if n == 0:
         raise runs.RunError(f'{run.path}: the run has no state messages')
     sp = runs.speed(run)
-    fall = runs.fall_time(run)
+    fall = figures.fall_of(run)
+    final = rc.signed_state(run.q[-1], run.u[-1], signs)
     summary = {
+        'signs': signs, 'final': {name: float(value) for name, value in final.items()},
+        'final_speed_m_s': float(runs.forward_speed(run)[-1]),
         'duration_s': s_from_ns(int(run.time_ns[-1] - run.time_ns[0])),
         'distance_m': runs.distance(run),
         'min_speed_m_s': float(sp.min()),
@@ -37,7 +45,9 @@ def summarize(run):
         'max_abs_roll_rad': float(np.max(np.abs(run.q[:, 3]))),
         'max_abs_steer_rad': float(np.max(np.abs(run.q[:, 6]))),
         'fell': fall is not None,
-        'fall_time_s': None if fall is None else float(fall - run.time[0]),
+        'fall_time_s': None if fall is None else float(fall[0]),
+        'fall_reason': None if fall is None else fall[1],
+        'fall_reason_text': None if fall is None else FALL_REASONS[fall[1]],
         'max_holonomic_residual_m': None,
         'max_nonholonomic_residual_m_s': None,
         'torque_free': runs.torque_free(run),
@@ -83,7 +93,9 @@ def format_summary(s):
         f"max |roll| {s['max_abs_roll_rad']:.4f} rad "
         f"({math.degrees(s['max_abs_roll_rad']):.2f} deg), max |steer| "
         f"{s['max_abs_steer_rad']:.4f} rad",
-        f"fell at {s['fall_time_s']:.3f} s" if s['fell'] else 'did not fall',
+        _final_line(s),
+        (f"fell at {s['fall_time_s']:.3f} s ({s.get('fall_reason')}: "
+         f"{s.get('fall_reason_text')})") if s['fell'] else 'did not fall',
         f"max constraint residuals: holonomic {num(s['max_holonomic_residual_m'], '.1e')} m, "
         f"nonholonomic {num(s['max_nonholonomic_residual_m_s'], '.1e')} m/s",
         (f"no torque acted: energy change {num(s['energy_relative_change'], '.2e')} "
@@ -100,89 +112,36 @@ def format_summary(s):
     return '\n'.join(lines)
 
 
-def write_csv(run, path):
-    """Write the state series (and applied torques) to a CSV file.
+def _final_line(s):
+    """The last state of :func:`summarize`'s result, saying its signs."""
+    signs = s.get('signs', 'rep103')
+    names = rc.state_names(signs)
+    f = s['final']
+    x, y, yaw, roll, steer = (f[names[i]] for i in (0, 1, 2, 3, 6))
+    where = {'model': 'model signs, Moore 2012: y, yaw, steer positive to the right',
+             'rep103': 'REP-103 signs: y, yaw, steer positive to the left'}[signs]
+    return (f'last state ({where}): x = {x:.4f} m, y = {y:.4f} m, yaw = {yaw:.5f} rad, '
+            f'roll = {roll:.3e} rad, steer = {steer:.3e} rad, speed = '
+            f"{s['final_speed_m_s']:.4f} m/s")
+
+
+def write_csv(run, path, signs='rep103'):
+    """Write the state series (and applied torques) to a CSV file: the columns of
+    :meth:`bicycle_sim.recording.runs.Run.dataframe` in ``signs``.
 
     RecordingError naming the file when it cannot be written.
     """
     try:
-        run.dataframe().to_csv(path)
+        run.dataframe(signs).to_csv(path)
     except OSError as exc:
         raise runs.RecordingError(f'cannot write {path}: {exc.strerror or exc}') from None
 
 
-#: The files :func:`plot` writes, in order.
-PLOT_FILES = ('states.png', 'torques.png', 'track.png')
+#: The files :func:`plot` writes by default (PNG), in order.
+PLOT_FILES = figures.plot_files('png')
 
 
-def _save(plt, fig, path):
-    """Write a figure to a PNG file and close it; RecordingError when it cannot be written."""
-    try:
-        fig.savefig(path, dpi=80)
-    except OSError as exc:
-        raise runs.RecordingError(f'cannot write {path}: {exc.strerror or exc}') from None
-    finally:
-        plt.close(fig)
-
-
-def plot(run, directory):
-    """Write :data:`PLOT_FILES` into directory (created if missing); return their paths."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-
-    directory = pathlib.Path(directory)
-    try:
-        directory.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise runs.RecordingError(f'cannot create the directory {directory}: '
-                                  f'{exc.strerror or exc}') from None
-    t = s_from_ns(run.time_ns - run.time_ns[0])
-    paths = []
-
-    rows = [(run.q[:, i], f'{e.name} [{e.unit}]') for i, e in enumerate(COORDINATES)]
-    rows += [(run.u[:, i], f'{e.name} [{e.unit}]') for i, e in enumerate(SPEEDS)]
-    fig, axes = plt.subplots(len(rows), 1, sharex=True, figsize=(8, 20))
-    for ax, (values, label) in zip(axes, rows):
-        ax.plot(t, values)
-        ax.set_ylabel(label, rotation=0, ha='right', fontsize=8)
-        ax.grid(True, alpha=0.3)
-    axes[-1].set_xlabel('time [s]')
-    fig.suptitle(f'states (model signs): {run.path.name}')
-    fig.tight_layout()
-    paths.append(directory / PLOT_FILES[0])
-    _save(plt, fig, paths[-1])
-
-    fig, ax = plt.subplots(figsize=(8, 4))
-    if len(run.efforts) == len(t):
-        ax.plot(t, -run.efforts[:, 0], label='rear_wheel_torque applied (ROS sign)')
-        ax.plot(t, -run.efforts[:, 1], label='steer_torque applied (ROS sign)')
-    for name, series in run.commands.items():
-        if len(series.time):
-            ax.step(s_from_ns(series.time_ns - run.time_ns[0]), series.values, where='post',
-                    linestyle='--', label=f'{name} command')
-    ax.set_xlabel('time [s]')
-    ax.set_ylabel('torque [N m]')
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title('torques')
-    fig.tight_layout()
-    paths.append(directory / PLOT_FILES[1])
-    _save(plt, fig, paths[-1])
-
-    fig, ax = plt.subplots(figsize=(6, 6))
-    # seen from above in the ROS odom frame (x forward, y left)
-    ax.plot(run.q[:, 0], -run.q[:, 1])
-    ax.plot(run.q[0, 0], -run.q[0, 1], 'go', label='start')
-    ax.plot(run.q[-1, 0], -run.q[-1, 1], 'rs', label='end')
-    ax.set_xlabel('x [m] (odom)')
-    ax.set_ylabel('y [m] (odom, left)')
-    ax.set_aspect('equal', adjustable='datalim')
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    ax.set_title('rear contact track')
-    fig.tight_layout()
-    paths.append(directory / PLOT_FILES[2])
-    _save(plt, fig, paths[-1])
-    from bicycle_sim.recording.imu_analysis import plot_imu   # imu.png, with IMU readings
-    return paths + [p for p in (plot_imu(run, directory),) if p is not None]
+def plot(run, directory, fmt='png', signs='rep103'):
+    """Write the run's figures into directory (created if missing); return their paths
+    (:func:`bicycle_sim.recording.figures.plot`)."""
+    return figures.plot(run, directory, fmt, signs)

@@ -41,34 +41,35 @@ def imu_against_truth(run):
     return out
 
 
-def plot_imu(run, directory):
-    """Write :data:`IMU_PLOT` (the readings and the truth, six panels) into ``directory``;
-    return its path, or None when the run has no IMU readings."""
-    import matplotlib
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
-    from bicycle_sim.recording.analysis import _save
+def plot_imu(run, directory, fmt='png'):
+    """Write :data:`IMU_PLOT` (as ``fmt``: png, pdf or svg; the readings and the truth, the
+    angular velocity's and the specific force's three axes) into ``directory``; return its
+    path, or None when the run has no IMU readings."""
+    from bicycle_sim.dynamics import plotting
+    from bicycle_sim.errors import RecordingError
 
     compared = imu_against_truth(run)
     if compared is None:
         return None
     t0 = run.time_ns[0]
-    fig, axes = plt.subplots(6, 1, sharex=True, figsize=(8, 13))
-    rows = [('angular_velocity', a, 'rad/s') for a in _AXES]
-    rows += [('linear_acceleration', a, 'm/s^2') for a in _AXES]
-    for ax, (field, axis, unit) in zip(axes, rows):
-        k = _AXES.index(axis)
-        ax.plot(s_from_ns(run.imu['time_ns'] - t0), run.imu[field][:, k], '.', markersize=2,
-                alpha=0.5, label='imu reading')
-        ax.plot(s_from_ns(compared['time_ns'] - t0), compared['exact_' + field][:, k],
-                label='truth (model)')
-        ax.set_ylabel(f'{field.split("_")[0]} {axis}\n[{unit}]', rotation=0, ha='right',
-                      fontsize=8)
-        ax.grid(True, alpha=0.3)
-    axes[0].legend(fontsize=8)
-    axes[-1].set_xlabel('time [s]')
-    fig.suptitle(f'IMU (imu_link) against the truth: {pathlib.Path(run.path).name}')
-    fig.tight_layout()
-    path = pathlib.Path(directory) / IMU_PLOT
-    _save(plt, fig, path)
+    c = plotting.COLORS
+    with plotting.style():
+        fig = plotting.figure(10.0, 6.5)
+        axes = fig.subplots(3, 2, sharex=True)
+        columns = (('angular_velocity', r'angular velocity $\omega_{%s}$ [rad/s]'),
+                   ('linear_acceleration', r'specific force $f_{%s}$ [m/s$^2$]'))
+        for j, (field, label) in enumerate(columns):
+            for k, axis in enumerate(_AXES):
+                ax = axes[k, j]
+                ax.plot(s_from_ns(run.imu['time_ns'] - t0), run.imu[field][:, k], '.',
+                        color=c['sky'], ms=1.5, label='IMU reading (noise, bias)')
+                ax.plot(s_from_ns(compared['time_ns'] - t0), compared['exact_' + field][:, k],
+                        color=c['vermillion'], lw=1.0, label='truth (the model)')
+                ax.set_ylabel(label % axis)
+            axes[-1, j].set_xlabel('time t [s]')
+        axes[0, 0].legend(loc='upper right', markerscale=4)
+        fig.suptitle(f'IMU (imu_link, REP-103 axes: x forward, y left, z up) against the '
+                     f'truth: {pathlib.Path(run.path).name}')
+        path = pathlib.Path(directory) / IMU_PLOT.replace('.png', f'.{fmt}')
+        plotting.save(fig, path, error=RecordingError)
     return path

@@ -22,7 +22,8 @@ resets, pauses and live setting changes, in :attr:`Run.events` (``()`` for files
 before; analysis splits the run into episodes at the resets, replay goes through them).
 
 :func:`load_run` gives the recorded series as NumPy arrays (in the model's conventions, the
-mapping of :mod:`bicycle_sim.interface.conventions` undone) and as a pandas DataFrame.  Times
+mapping of :mod:`bicycle_sim.interface.conventions` undone) and as a pandas DataFrame
+(:meth:`Run.dataframe`: REP-103 signs by default, as the topics; model signs on request).  Times
 are kept as the integer nanoseconds of the file (``time_ns``: state stamps, command and fall
 receive times) beside float seconds (``time``) derived from them with
 :mod:`bicycle_sim.loop.clock`, so nothing that needs a clock converts back from seconds.
@@ -125,16 +126,27 @@ class Run(NamedTuple):
     #: [m/s^2], in the sensor frame (REP-103, bicycle_sim.dynamics.imu).
     imu: Optional[Dict[str, np.ndarray]] = None
 
-    def dataframe(self):
-        """The state series as a pandas DataFrame indexed by time [s] (model names)."""
+    def dataframe(self, signs='rep103'):
+        """The state series as a pandas DataFrame indexed by time [s].
+
+        ``signs`` 'rep103' (the default, the package's convention and the ``state``
+        topic's): columns x, y, yaw, roll, pitch, rear_wheel, steer, front_wheel, their
+        ``_rate`` columns, roll_torque, rear_wheel_torque, steer_torque (the torques applied
+        during the step before each sample, in the command topics' signs) and speed (the
+        forward speed of the rear contact point [m/s]); 'model' (Moore 2012): columns q1..q8,
+        u1..u8, T4, T6, T7 and speed.  ``attrs['signs']`` names the convention.
+        """
         import pandas as pd
-        from bicycle_sim.dynamics.names import COORDINATE_NAMES, SPEED_NAMES
-        data = {name: self.q[:, i] for i, name in enumerate(COORDINATE_NAMES)}
-        data |= {name: self.u[:, i] for i, name in enumerate(SPEED_NAMES)}
-        if len(self.efforts) == len(self.time):
-            data['rear_wheel_torque'] = self.efforts[:, 0]
-            data['steer_torque'] = self.efforts[:, 1]
-        return pd.DataFrame(data, index=pd.Index(self.time, name='time'))
+        data = rc.signed_state(self.q, self.u, signs)
+        torques = self.applied
+        if torques is None and len(self.efforts) == len(self.time):   # no roll torque known
+            torques = np.column_stack([np.full(len(self.time), np.nan), self.efforts])
+        if torques is not None:
+            data |= rc.signed_torques(torques, signs)
+        data['speed'] = forward_speed(self)
+        frame = pd.DataFrame(data, index=pd.Index(self.time, name='time'))
+        frame.attrs['signs'] = rc.SIGN_NAMES[signs]
+        return frame
 
 
 def _namespace(topics):
@@ -171,7 +183,8 @@ def _read_run_file(path):
 def _check_decoded(contents, ns):
     """RunError unless the topics a run is read from are CDR messages that were decoded."""
     used = {f'{ns}/{rel}' for rel in (
-        'state', 'joint_states', 'fallen', EVENTS_TOPIC, topics.IMU_TOPIC) + COMMAND_TOPICS}
+        'state', 'joint_states', 'fallen', EVENTS_TOPIC, topics.IMU_TOPIC,
+        topics.LEGACY_IMU_TOPIC) + COMMAND_TOPICS}
     for topic in sorted(used & set(contents.topics)):
         encoding = contents.encodings.get(topic, 'cdr')
         if encoding != 'cdr':
@@ -238,7 +251,7 @@ def _collect(messages, ns):
         elif rel in commands:
             commands[rel][0].append(m.log_time)
             commands[rel][1].append(msg.data)
-        elif rel == topics.IMU_TOPIC:
+        elif rel in (topics.IMU_TOPIC, topics.LEGACY_IMU_TOPIC):   # (older recordings: imu)
             imu[0].append(ns_from_stamp(msg.header.stamp) + offset_ns)
             for values, v in ((imu[1], msg.angular_velocity), (imu[2], msg.linear_acceleration)):
                 values.append((v.x, v.y, v.z))
@@ -302,6 +315,12 @@ def _collect_run(contents, ns):
 def speed(run):
     """Ground speed [m/s] of the rear contact point at each state sample."""
     return np.hypot(run.u[:, 0], run.u[:, 1])
+
+
+def forward_speed(run):
+    """Forward speed [m/s] of the rear contact point (negative riding backwards): its
+    velocity along the heading, u1 cos q3 + u2 sin q3 (the same in either sign convention)."""
+    return run.u[:, 0] * np.cos(run.q[:, 2]) + run.u[:, 1] * np.sin(run.q[:, 2])
 
 
 def episodes(run):

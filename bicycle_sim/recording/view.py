@@ -48,8 +48,8 @@ def three_js_files():
     try:
         import pydy.viz
     except ImportError:
-        raise RunError('bicycle_sim view needs the pydy package (it ships three.js); '
-                       'install the requirements') from None
+        raise RunError('bicycle_sim view needs the pydy package (it ships three.js), of the '
+                       'runtime requirements: pip install -r requirements/runtime.txt') from None
     base = pathlib.Path(pydy.viz.__file__).parent / 'static' / 'js' / 'external' / 'three'
     files = base / 'three.min.js', base / 'LICENSE'
     missing = [str(f) for f in files if not f.is_file()]

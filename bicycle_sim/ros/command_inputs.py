@@ -39,6 +39,10 @@ class CommandInputs:
         #: ``submit(apply)`` runs ``apply()``, which puts a command into the loop: at once by
         #: default; the node hands it to its stepping thread (``Driver.submit``).
         self.submit = _at_once
+        #: The stamp [ns] of the last ``joint_command`` taken (None before one): reported in
+        #: the diagnostics, so that a starter can see the simulator holds the controller's
+        #: answer to the state it stands at (bicycle_sim.ros.starter).
+        self.last_stamp_ns = None
         self.names = []
         for spec in specs:
             if spec.direction != 'subscribed':
@@ -66,9 +70,10 @@ class CommandInputs:
             self._logger.warn(f'{topics.JOINT_COMMAND_TOPIC} ignored: {exc}',
                               throttle_duration_sec=THROTTLE)
             return
-        lockstep = self.lockstep
-        if lockstep is not None and not lockstep.accepts(ns_from_stamp(msg.header.stamp)):
+        lockstep, stamp_ns = self.lockstep, ns_from_stamp(msg.header.stamp)
+        if lockstep is not None and not lockstep.accepts(stamp_ns):
             return
+        self.last_stamp_ns = stamp_ns
         self.submit(lambda: [self._apply(name, value) for name, value in values.items()])
         if lockstep is not None:
             lockstep.received(topics.JOINT_COMMAND_TOPIC)

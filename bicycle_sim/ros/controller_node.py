@@ -5,15 +5,18 @@ sign conversions come from :mod:`bicycle_sim.interface.conventions`.  All names 
 so it runs in the namespace of the bicycle it controls.
 
 Subscription
-    ``state`` (sensor_msgs/JointState)  the simulator's coordinates and rates by name, ROS
-        signs (``bicycle_sim.ros.node``).  The control law runs once per message (the simulator's
-        ``publish_rate_hz``, 100 Hz by default: keep it at 50 Hz or more) and publishes at
-        once; the speed loop's integral advances by the difference of the message stamps
-        (simulation time), so the controller follows any ``real_time_factor`` without
-        ``/clock``.
+    ``state`` (sensor_msgs/JointState, latched: started while the simulator is paused, it
+        answers the state the simulator stands at)  the simulator's coordinates and rates by
+        name, ROS signs (``bicycle_sim.ros.node``).  The control law runs once per message
+        (the simulator's ``publish_rate_hz``, 100 Hz by default: keep it at 50 Hz or more)
+        and publishes at once; the speed loop's integral advances by the difference of the
+        message stamps (simulation time), so the controller follows any ``real_time_factor``
+        without ``/clock``; only its watchdog (below) counts the node's clock.
 
-    With ``input: sensors`` it reads the simulated sensors instead: ``imu`` (sensor_msgs/Imu)
-    and ``sensors/joint_states`` (the encoders; the simulator with ``sensors:=true``), through
+    With ``input: sensors`` it reads the simulated sensors instead: ``imu/data_raw``
+    (sensor_msgs/Imu) and ``sensors/joint_states`` (the encoders; the simulator with
+    ``sensors:=true``), both subscribed with the sensor-data QoS (best effort, REP-2003),
+    through
     the complementary filter of :mod:`bicycle_sim.control.estimator`; the law runs once per
     encoder message, the state timeout counts those.
 
@@ -24,13 +27,17 @@ Publication
         forward: the PI speed loop on ``target_speed``).  The stamp lets a simulator in
         lockstep pair each answer with its state whatever the timing of the two processes.
 
-    If no ``state`` message arrives for ``state_timeout`` seconds (wall clock) the node
+    If no ``state`` message arrives for ``state_timeout`` seconds of the node's clock the node
     publishes zero torques every ``state_timeout / 5`` seconds (stamped with the last state
     answered, or 0: a simulator in lockstep, which waits for a later one, drops them), clears
     the speed integral and warns (throttled) until messages come back; before the first
-    message it does the same but only logs once that it is waiting.  In lockstep a simulator
-    that stalls longer than ``state_timeout`` therefore changes the run: keep it above any
-    stall of the machine.
+    message it does the same but only logs once that it is waiting.  Run it with
+    ``use_sim_time:=true`` (the launch files do): the clock is then the simulator's /clock, which
+    stands while the simulation is paused, when no state comes either (the simulator publishes
+    no stamp twice), so a pause is no silence; the watchdog fires only when states stop while
+    simulated time goes on.  On wall time (``use_sim_time`` false) a pause longer than
+    ``state_timeout`` clears the controller's integral (a run differs from one without the
+    pause), and in lockstep so does a simulator that stalls that long.
 
 Parameters: :data:`SETTINGS` (``ros2 param describe`` gives units and ranges).  The gains
 are designed at start-up on the exact linearisation of the ``bicycle`` parameter file, which
@@ -75,7 +82,8 @@ SETTINGS = (
     SettingSpec('speed_bandwidth', 1.0, 'Both poles of the PI speed loop are placed at '
                 "-speed_bandwidth [rad/s] (gains from the model's d(speed')/d(torque)).",
                 (0.01, 20.0), read_only=True),
-    SettingSpec('state_timeout', 0.5, 'No state message for this long [s, wall clock]: '
+    SettingSpec('state_timeout', 0.5, 'No state message for this long [s of the node clock: '
+                'simulation time with use_sim_time, else wall time]: '
                 'publish zero torques and warn.', (0.01, 60.0)),
     SettingSpec('bicycle', 'benchmark', 'Bicycle parameter file the gains are designed for '
                 '(a path, or a name shipped in share/bicycle_sim/config/bicycles); must be '
@@ -99,9 +107,9 @@ SETTINGS = (
     SettingSpec('duration', 0.0, 'Stop the node after this much wall-clock time [s]; '
                 '0 = run until SIGINT/SIGTERM.', (0.0, 1e9), read_only=True),
     SettingSpec('input', 'state', 'What the control law reads [-]: "state" (the true state) or '
-                '"sensors" (imu and sensors/joint_states through the complementary filter of '
-                'bicycle_sim.control.estimator; run the simulator with sensors:=true).',
-                read_only=True),
+                '"sensors" (imu/data_raw and sensors/joint_states through the complementary '
+                'filter of bicycle_sim.control.estimator; run the simulator with sensors:=true).',
+                read_only=True, constraints='one of: state, sensors'),
     SettingSpec('roll_filter_time_constant', 1.0, 'With input "sensors": time constant [s] '
                 'of the roll complementary filter (gyro above, gravity below).', (0.01, 100.0),
                 read_only=True),
@@ -162,25 +170,28 @@ class BalanceControllerNode(Node):
         self._index = None          # name -> index in the state message, cached
         self._names = None
         self._last_stamp_ns = None  # of the previous state message (simulation time)
-        self._last_arrival = time.monotonic()
+        self._last_arrival = self.get_clock().now()
         self._stale = False
         self._received = 0
 
         def qos(name):
             return qos_profile(topics.topic(name).qos)
+        # Offered reliable (the simulator's command subscriptions are best effort, which takes
+        # reliable and best-effort publishers alike); state with the table's QoS (latched: the
+        # frozen state of a paused simulator), the sensors as REP-2003's consumers (best effort).
         self._pub = self.create_publisher(JointState, topics.JOINT_COMMAND_TOPIC,
-                                          qos(topics.JOINT_COMMAND_TOPIC))
+                                          qos_profile(topics.DEFAULT_QOS))
         self._command = JointState(name=['steer_joint', 'rear_wheel_joint'])
         self._answered_ns = 0   # the stamp of the last state answered
         if p['input'] == 'state':
             self.create_subscription(JointState, 'state', self._on_state, qos('state'))
         else:
-            self._subscribe_sensors(p, qos)
+            self._subscribe_sensors(p)
         self.add_on_set_parameters_callback(self._validate_settings)
         self.add_post_set_parameters_callback(self._apply_settings)
         steady = Clock(clock_type=ClockType.STEADY_TIME)
         self._watchdog = self.create_timer(max(0.01, self._state_timeout / 5.0),
-                                           self._check_state, clock=steady)
+                                           self._check_state)   # the node's clock
         #: Done when the node should stop (``duration`` elapsed); main() spins until then.
         self.finished = Future()
         if p['duration'] > 0.0:
@@ -205,13 +216,14 @@ class BalanceControllerNode(Node):
             raise ValueError(f'state message lacks {", ".join(missing)}')
         return index
 
-    def _subscribe_sensors(self, p, qos):
+    def _subscribe_sensors(self, p):
         """Input 'sensors': the estimator, fed by imu; the law runs at each encoder reading."""
         rr = load_parameters(resolve_bicycle(p['bicycle']))['rr']
         self._estimator = SensorEstimator(rr, tau=p['roll_filter_time_constant'])
-        self.create_subscription(Imu, topics.IMU_TOPIC, self._on_imu, qos(topics.IMU_TOPIC))
+        sensor_data = qos_profile(topics.SENSOR_DATA_QOS)
+        self.create_subscription(Imu, topics.IMU_TOPIC, self._on_imu, sensor_data)
         self.create_subscription(JointState, topics.ENCODER_TOPIC, self._on_encoders,
-                                 qos(topics.ENCODER_TOPIC))
+                                 sensor_data)
 
     def _on_imu(self, msg):
         w, f = msg.angular_velocity, msg.linear_acceleration
@@ -266,7 +278,7 @@ class BalanceControllerNode(Node):
             if not 0.0 < dt <= MAX_INTEGRATION_STEP:
                 dt = 0.0
         self._last_stamp_ns = stamp_ns
-        self._last_arrival = time.monotonic()
+        self._last_arrival = self.get_clock().now()
         self._received += 1
         if self._stale:
             self._stale = False
@@ -286,7 +298,10 @@ class BalanceControllerNode(Node):
         self._pub.publish(msg)
 
     def _check_state(self):
-        silent = time.monotonic() - self._last_arrival
+        now = self.get_clock().now()
+        silent = (now - self._last_arrival).nanoseconds * 1e-9
+        if silent < 0.0:   # the simulation clock was reset to 0: count from now
+            self._last_arrival = now
         if silent <= self._state_timeout:
             return
         if not self._stale:

@@ -26,8 +26,14 @@ import struct
 import threading
 import time
 
-import foxglove
-from foxglove.websocket import Capability, ServerListener
+from bicycle_sim.errors import missing_dependency
+
+try:
+    import foxglove
+    from foxglove.websocket import Capability, ServerListener
+except ImportError as exc:   # one line naming the group (the node reports it at start-up)
+    raise missing_dependency('the live Foxglove view (foxglove_port)', 'foxglove',
+                             exc) from None
 
 COMMAND_SCHEMA = 'std_msgs/msg/Float64'
 MESSAGE_ENCODING = 'cdr'

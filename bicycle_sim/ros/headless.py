@@ -3,91 +3,50 @@
 Same model, settings (:mod:`bicycle_sim.interface.settings`), loop
 (:class:`bicycle_sim.loop.simulation.SimulationLoop`: commands, clock, falls), messages
 (:mod:`bicycle_sim.ros.messages`) and recording format as the node, stepped as fast as
-possible.  Torques come from an optional CSV
-file with a header row ``time,roll_torque,rear_wheel_torque,steer_torque`` (time [s] from the
-start, torques [N m] in the command topics' REP-103 signs; an empty cell means no new command
-on that topic); each row is a command received at that time, recorded on its topic like the
-node records received commands.  The loop statistics (``/diagnostics``) and ``/clock`` are
-the node's topics not written (:data:`bicycle_sim.interface.topics.TOPICS`, ``headless``).
+possible.  Torques come from an optional schedule
+(:mod:`bicycle_sim.recording.torque_schedule`: a CSV file with a header row
+``time,roll_torque,rear_wheel_torque,steer_torque``, or the same rows in Python; torques
+[N m] in the command topics' REP-103 signs); each value holds until the next one in its
+column (the run's ``command_timeout`` is 0 unless the overrides set it) and is recorded as a
+command received on its topic at its time, like the node records received commands.  The
+loop statistics (``/diagnostics``) and ``/clock`` are the node's topics not written
+(:data:`bicycle_sim.interface.topics.TOPICS`, ``headless``).
 """
 
-import csv
 import json
-import math
 import sys
 
 from std_msgs.msg import Bool, Float64, String
 
+from bicycle_sim.dynamics.backend import stop_reason
 from bicycle_sim.dynamics.simulator import Simulator
 from bicycle_sim.interface import settings as st, topics
 from bicycle_sim.loop.clock import ns_from_s, s_from_ns
-from bicycle_sim.loop.commands import NAMES
 from bicycle_sim.loop.simulation import SimulationLoop
+from bicycle_sim.recording.torque_schedule import (  # noqa: F401 (read_torques: API)
+    MAX_TORQUE_TIME, read_torques, schedule_settings)
 from bicycle_sim.ros import headless_adaptive
 from bicycle_sim.ros.messages import BicycleMessages, Snapshot
 from bicycle_sim.ros.record import RunRecorder
-from bicycle_sim.ros.sensors import imu_position, SensorOutput
+from bicycle_sim.ros.sensors import SensorOutput
 
 #: Simulated time [s] after which the recording's chunk is finished and flushed: a kill or a
 #: failed write (disk full) loses at most about this much of a run, however fast it runs.
 FLUSH_PERIOD = 1.0
 
 
-#: Latest command time [s] of a torques file read without a run duration (int64 ns).
-MAX_TORQUE_TIME = 9.0e9
-
-
-def read_torques(path, duration=None):
-    """Commands from a CSV file: sorted list of (time_ns, topic name, value).
-
-    Times must be finite, >= 0 and at most ``duration`` [s] (the run's, or
-    :data:`MAX_TORQUE_TIME` if None).  ValueError naming ``file:line`` when a row is wrong or
-    the file is not readable CSV (e.g. a field over the csv module's size limit).
-    """
-    limit = MAX_TORQUE_TIME if duration is None else float(duration)
-    try:
-        with open(path, newline='') as f:
-            reader = csv.DictReader(f)
-            try:
-                events = _torque_events(path, reader, limit)
-            except csv.Error as exc:
-                raise ValueError(f'{path}:{reader.line_num}: not readable as CSV: '
-                                 f'{exc}') from None
-    except OSError as exc:
-        raise ValueError(f'cannot read torques file {path}: {exc.strerror}') from None
-    except UnicodeDecodeError as exc:
-        raise ValueError(f'cannot read torques file {path}: not UTF-8 text ({exc.reason} '
-                         f'at byte {exc.start})') from None
-    events.sort(key=lambda e: e[0])
-    return events
-
-
-def _torque_events(path, reader, limit):
-    """The (time_ns, name, value) rows of a torques csv.DictReader; times in [0, limit] s."""
-    events = []
-    header = reader.fieldnames or []
-    unknown = [c for c in header if c not in ('time',) + NAMES]
-    if 'time' not in header or unknown:
-        raise ValueError(f'{path}: the header must be time and some of '
-                         f'{", ".join(NAMES)}; got {", ".join(header) or "nothing"}')
-    for line, row in enumerate(reader, start=2):
-        try:
-            t = float(row['time'])
-            if not (math.isfinite(t) and 0 <= t <= limit):
-                raise ValueError
-        except (TypeError, ValueError):
-            raise ValueError(f'{path}:{line}: time must be a finite number in [0, {limit:g}] '
-                             f's (the run), got {row["time"]!r}') from None
-        for name in NAMES:
-            cell = (row.get(name) or '').strip()
-            if cell:
-                try:
-                    value = float(cell)
-                except ValueError:
-                    raise ValueError(f'{path}:{line}: {name} must be a number, '
-                                     f'got {cell!r}') from None
-                events.append((ns_from_s(t), name, value))
-    return events
+def _settings(overrides):
+    """The run's settings: the defaults with ``overrides``, checked (ValueError)."""
+    settings = st.defaults()
+    unknown = sorted(set(overrides) - set(settings))
+    if unknown:
+        raise ValueError(f'unknown settings {", ".join(unknown)}; known: '
+                         f'{", ".join(sorted(settings))}')
+    settings.update(overrides)
+    settings.pop('record')
+    settings['real_time_factor'] = 0.0   # as fast as possible
+    st.check(settings)
+    return settings
 
 
 def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=True,
@@ -95,27 +54,19 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     """Run headless and record to output (.mcap); return a dict with what was done.
 
     overrides: settings (node parameter names) that differ from the defaults, e.g.
-    {'initial_speed': 3.0}; torques: a CSV path (see the module docstring) or None.
+    {'initial_speed': 3.0}; torques: a schedule (a CSV path or rows, see the module
+    docstring) or None.
     The run ends at ``duration`` [s], at a fall or when the integration fails.  The recording
     is flushed every :data:`FLUSH_PERIOD` of simulated time; if writing it fails (disk full)
     the run stops there and RecordingError says ``writing PATH failed after N messages: ...``
     (the file keeps those N messages, readable).  integrator 'adaptive' records a torque-free
     run from the dense output of DOP853 at ``rtol`` (:mod:`bicycle_sim.ros.headless_adaptive`).
     """
-    settings = st.defaults()
-    unknown = sorted(set(overrides or {}) - set(settings))
-    if unknown:
-        raise ValueError(f'unknown settings {", ".join(unknown)}; known: '
-                         f'{", ".join(sorted(settings))}')
-    settings.update(overrides or {})
-    settings.pop('record')
-    settings['real_time_factor'] = 0.0   # as fast as possible
-    st.check(settings)
-    events = read_torques(torques, duration) if torques else []
+    settings = _settings(schedule_settings(overrides, torques))
+    events = read_torques(torques, duration) if torques is not None else []
     headless_adaptive.check(integrator, settings, torques)
     sim = Simulator(st.resolve_bicycle(settings['bicycle']), dt=1.0 / settings['rate_hz'])
-    messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'],
-                               settings['frame_prefix'], imu_position(settings))
+    messages = BicycleMessages.of_settings(sim, settings)
     loop = SimulationLoop(sim, settings, events=events)
     if settings['sensors']:   # the simulated sensors' readings, recorded when due
         SensorOutput(loop, settings, lambda *a: recorder.write(*a))   # (fixed step only)
@@ -136,14 +87,20 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
         for topic, data in messages.update(Snapshot(sim, loop.clock_ns)).items():
             recorder.write(topic, data, loop.clock_ns)
 
-    def record_end(*_):
+    def record_end(error=None):   # a fall, or the integration failed (error)
         record_state()
+        info = {'event': 'fall', 'clock_ns': loop.clock_ns,
+                'reason': loop.fall_reason if error is None else stop_reason(error)}
+        if error is not None:
+            info['error'] = str(error)
+        recorder.write_message(topics.EVENTS_TOPIC, String(data=json.dumps(info)), loop.clock_ns)
         recorder.write_message('fallen', Bool(data=True), loop.clock_ns)
 
     loop.on_publish = record_state
     loop.on_command = lambda name, value, clock_ns: recorder.write_message(
         name, Float64(data=value), clock_ns)
-    loop.on_fall = loop.on_diverge = record_end
+    loop.on_fall = lambda roll: record_end()
+    loop.on_diverge = record_end
     loop.on_reset = lambda: recorder.write_message('fallen', Bool(data=False), loop.clock_ns)
     loop.on_event = lambda kind, info: recorder.write_message(   # resets after falls
         topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})), info['clock_ns'])
@@ -166,8 +123,8 @@ def simulate_to_mcap(output, duration, overrides=None, torques=None, progress=Tr
     fell = loop.fallen or loop.diverged
     return {'output': str(output), 'duration_s': s_from_ns(loop.clock_ns), 'steps': sim.steps,
             'fell': fell, 'fall_time_s': sim.time if fell else None,
-            'fall_reason': (loop.fall_reason if loop.fallen else 'diverged' if loop.diverged
-                            else None),
+            'fall_reason': (loop.fall_reason if loop.fallen else stop_reason(loop.error)
+                            if loop.diverged else None),
             'messages': recorder.message_count()}
 
 

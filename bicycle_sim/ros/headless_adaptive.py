@@ -11,13 +11,16 @@ samples and end the run there; runs that reset after a fall (``on_fall: reset``)
 simulated sensors, which the loop's steps drive, need the fixed integrator.
 """
 
+import json
 import sys
 
-from std_msgs.msg import Bool
+from std_msgs.msg import Bool, String
 
 from bicycle_sim.dynamics import adaptive
+from bicycle_sim.dynamics.backend import stop_reason
 from bicycle_sim.dynamics.names import ROLL, STEER
 from bicycle_sim.errors import IntegrationError
+from bicycle_sim.interface.topics import EVENTS_TOPIC
 from bicycle_sim.loop.clock import ns_from_s, s_from_ns, StepClock
 from bicycle_sim.ros.messages import Snapshot
 
@@ -86,7 +89,7 @@ def record(sim, settings, messages, recorder, duration, rtol=1e-10, progress=Non
             result = adaptive.advance(sim, times=[s_from_ns(c) for c in batch], rtol=rtol)
             samples, steps = zip(batch, result.q, result.u), steps + result.steps
         except IntegrationError as exc:   # the samples before the failure, then diverged
-            failed = (ns_from_s(sim.time), sim.q, sim.u)
+            failed = (ns_from_s(sim.time), sim.q, sim.u, stop_reason(exc))
             samples = zip(batch, *exc.partial)
         for clock_ns, q, u in samples:
             sim.set_state(q, u)
@@ -96,7 +99,7 @@ def record(sim, settings, messages, recorder, duration, rtol=1e-10, progress=Non
                 reason = 'roll' if abs(q[ROLL]) > settings['fall_angle'] else 'steer'
                 break
         if failed and not reason:   # the last good state, at its clock
-            reason, end_ns = 'diverged', max(end_ns + 1, failed[0])
+            reason, end_ns = failed[3], max(end_ns + 1, failed[0])
             sim.set_state(failed[1], failed[2])
             write(end_ns)
         if reason or recorder.failed:
@@ -104,5 +107,7 @@ def record(sim, settings, messages, recorder, duration, rtol=1e-10, progress=Non
         if progress is not None:
             progress(min(1.0, (k + len(batch)) / max(1, len(clocks))))
     if reason:
+        event = {'event': 'fall', 'clock_ns': end_ns, 'reason': reason}
+        recorder.write_message(EVENTS_TOPIC, String(data=json.dumps(event)), end_ns)
         recorder.write_message('fallen', Bool(data=True), end_ns)
     return end_ns, reason, steps

@@ -26,7 +26,7 @@ from bicycle_sim.errors import RecordingError
 from bicycle_sim.interface import conventions as rc
 from bicycle_sim.interface.robot import RobotModel
 from bicycle_sim.interface.state_values import StateValues
-from bicycle_sim.interface.topics import STATE_TOPICS, STATIC_TOPICS
+from bicycle_sim.interface.topics import EXACT_VARIANCE, STATE_TOPICS, STATIC_TOPICS
 from bicycle_sim.loop.clock import stamp_from_ns
 from bicycle_sim.ros.cdr import CdrTemplate
 
@@ -112,11 +112,13 @@ class BicycleMessages:
     message objects (pre-built, structure fixed at construction) with the same contents."""
 
     def __init__(self, sim, frame_id='odom', base_frame_id='base_link', frame_prefix='',
-                 imu_position=None):
+                 imu_position=None, steer_limits=(None, None)):
         """``sim`` must be upright and steered straight: its pitch is the base_link offset.
-        ``imu_position``: the IMU's imu_link (robot description, /tf_static), or None."""
+        ``imu_position``: the IMU's imu_link (robot description, /tf_static), or None;
+        ``steer_limits``: (steer_limit [rad], max_steer_torque [N m]) of the steer joint in the
+        robot description (None: the settings' defaults)."""
         p = sim.parameters
-        self.robot = RobotModel.of(sim, base_frame_id, imu_position)
+        self.robot = RobotModel.of(sim, base_frame_id, imu_position, *steer_limits)
         frame_id = frame_prefix + frame_id
         self._d2 = p['d2']
         self.joints = JointState(name=list(rc.JOINT_NAMES))
@@ -125,6 +127,8 @@ class BicycleMessages:
         self.pose.header.frame_id = frame_id
         self.odom = Odometry(child_frame_id=frame_prefix + base_frame_id)
         self.odom.header.frame_id = frame_id
+        for covariance in (self.odom.pose.covariance, self.odom.twist.covariance):
+            covariance[::7] = EXACT_VARIANCE   # exact ground truth (all zeros: unknown)
         self.tf = TFMessage(transforms=[
             _transform(frame_id, frame_prefix + base_frame_id)] + [
             _transform(frame_prefix + parent, frame_prefix + child)
@@ -162,6 +166,14 @@ class BicycleMessages:
         self.clock = self._clock = Clock()
         self._values = StateValues(self.robot, self._d2)
         self._templates = _templates(self.update_messages(Snapshot(sim, 0)), self._clock)
+
+    @classmethod
+    def of_settings(cls, sim, settings):
+        """The messages of a run with these settings (frames, the IMU, the steer limits)."""
+        from bicycle_sim.ros.sensors import imu_position
+        return cls(sim, settings['frame_id'], settings['base_frame_id'],
+                   settings['frame_prefix'], imu_position(settings),
+                   (settings['steer_limit'], settings['max_steer_torque']))
 
     def static(self, clock_ns):
         """The latched messages ({topic: message}: robot_description, /tf_static) at clock_ns."""

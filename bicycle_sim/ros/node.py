@@ -24,7 +24,8 @@ Subscriptions (``std_msgs/msg/Float64``, N m, REP-103 signs)
     simulation time (then it counts as zero).  Non-finite values are dropped (the previous
     value stays) and values beyond ``max_*_torque`` are clamped, each with a throttled warning.
 
-Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation time)
+Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation time, each
+stamp once: :mod:`bicycle_sim.ros.publication`)
     ``joint_states`` (sensor_msgs/JointState)  rear_wheel_joint, steer_joint,
         front_wheel_joint: position [rad], velocity [rad/s], effort [N m] = the torque applied
         during the last step (front wheel: 0).
@@ -37,11 +38,12 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
         ``base_link -> front_frame``, ``front_frame -> front_wheel``.
     ``/tf_static`` (transient local), ``robot_description`` (std_msgs/String, transient local)
         published once at start: the fixed frames (the mass centres) and the URDF.
-    ``state`` (sensor_msgs/JointState)  the eight coordinates by name (x, y, yaw, roll, pitch,
-        rear_wheel, steer, front_wheel) as position [m or rad] and their rates as velocity
-        [m/s or rad/s], with the ROS signs of ros_conventions.STATE_SIGNS; effort [N m] the
-        torque applied during the last step on each coordinate (roll, rear_wheel, steer; 0 on
-        the others).
+    ``state`` (sensor_msgs/JointState, latched)  the eight coordinates by name (x, y [m]:
+        the rear contact point; yaw, roll, pitch [rad]: the rear frame's, pitch = -q5, about
+        -0.314 rad upright, where base_link's is 0; rear_wheel, steer, front_wheel [rad]) as
+        position and their rates as velocity [m/s or rad/s], with the ROS signs of
+        conventions.STATE_SIGNS; effort [N m] the torque applied during the last step on each
+        coordinate (roll, rear_wheel, steer; 0 on the others).
     ``markers`` (visualization_msgs/MarkerArray)  in ``odom``: namespaces ``wheels``
         (cylinders, id 0 rear, 1 front), ``spokes`` (a box across each wheel that turns with
         it), ``frame`` (id 0 rear frame: rear wheel centre to the steer axis point; 1 steer
@@ -51,27 +53,29 @@ Publications (every ``rate_hz / publish_rate_hz`` steps, stamped with simulation
         reset.
     ``events`` (std_msgs/String)  a JSON object for each reset, pause, resume and live
         parameter change (recorded: analysis and replay go through them).
-    ``/clock`` (rosgraph_msgs/Clock)  when ``publish_clock`` is true.
+    ``/clock`` (rosgraph_msgs/Clock)  unless ``publish_clock`` is false: before every
+        message stamped later (publications and sensor readings).
     Every frame id is prefixed by ``frame_prefix``.  With ``foxglove_port`` the same topics
     (and the torque commands, with the same guards) are served on a Foxglove WebSocket server
     (:mod:`bicycle_sim.ros.foxglove`).
-    ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz wall clock)  the loop statistics:
+    ``/diagnostics`` (diagnostic_msgs/DiagnosticArray, 1 Hz wall clock, also while paused;
+        status ``<fully qualified node name>: simulation loop``)  the loop statistics:
         sim_time, wall_time, real_time_factor (target and measured), steps (integrated: none
         while paused, fallen or diverged; ``sim_time * rate_hz`` unless a reset restarted the
         clock), ticks (of the fixed-rate loop, also while nothing moves), missed_deadlines,
         resynchronisations, dropped_steps, lateness_p50/p99/max/mean_us, lag_us (how far the
         simulation clock trails the wall clock), cpu_percent (of one core, since the last
-        report), state (running, paused, fallen, diverged).  The same summary is logged at
-        shutdown.
+        report), state (running, paused, fallen, diverged), joint_command_stamp_ns (of the
+        last joint_command taken).  The same summary is logged at shutdown.
 
 Services
     ``reset`` (std_srvs/Trigger)  back to the initial conditions in the current parameters; the
         simulation clock continues (stamps never go backwards), commands are cleared, ``fallen``
         becomes false; the paused state is kept.
-    ``pause`` (std_srvs/SetBool)  true pauses, false resumes.  While paused (or stopped after a
-        fall or a failed integration, in a run without ``duration``) messages keep coming at
-        ``publish_rate_hz`` with the frozen stamp, and commands received then start their
-        timeout at the frozen time.
+    ``pause`` (std_srvs/SetBool)  true pauses, false resumes (refused while the bicycle is
+        stopped by a fall or a failed integration: reset it first).  While nothing moves no
+        stamped message is published (the latched ``state`` holds the frozen state), and
+        commands received then start their timeout at the frozen time.
     simulation_interfaces (step_simulation, simulate_steps, reset_simulation, entity state...):
         :mod:`bicycle_sim.ros.sim_control`.
 
@@ -108,10 +112,11 @@ from bicycle_sim.loop.driver import Driver
 from bicycle_sim.loop.realtime import FixedRateScheduler
 from bicycle_sim.loop.simulation import SimulationLoop
 from bicycle_sim.ros.command_inputs import CommandInputs, THROTTLE as _THROTTLE
-from bicycle_sim.ros.messages import BicycleMessages, diagnostic_array, Snapshot
+from bicycle_sim.ros.messages import BicycleMessages, diagnostic_array
 from bicycle_sim.ros.outputs import Outputs
+from bicycle_sim.ros.publication import Publication
 from bicycle_sim.ros.runner import run, StartupError
-from bicycle_sim.ros.sensors import imu_position, SensorOutput
+from bicycle_sim.ros.sensors import SensorOutput
 from bicycle_sim.ros.settings import declare_settings, validation_result
 from bicycle_sim.ros.sim_control import SimulationControl
 
@@ -138,8 +143,7 @@ def make_loop(settings):
         raise StartupError(str(exc)) from None
     # Built while the bicycle is upright and straight (as the Simulator constructor leaves
     # it): its pitch is the offset that makes base_link's nominal orientation the identity.
-    messages = BicycleMessages(sim, settings['frame_id'], settings['base_frame_id'],
-                               settings['frame_prefix'], imu_position(settings))
+    messages = BicycleMessages.of_settings(sim, settings)
     loop = SimulationLoop(sim, settings, reset=False)
     try:
         loop.reset()
@@ -155,7 +159,8 @@ class BicycleSimNode(Node):
         super().__init__(NODE_NAME, **kwargs)
         settings = declare_settings(self, SETTINGS)
         self._loop, self._messages, self._bicycle_path = make_loop(settings)
-        sensors = SensorOutput.attach(self._loop, settings, lambda *args: self._out.send(*args))
+        sensors = SensorOutput.attach(self._loop, settings,
+                                      lambda *args: self._publication.send_reading(*args))
         self._rate_hz = self._loop.rate_hz
         self._scheduler = FixedRateScheduler(1.0 / self._rate_hz, settings['real_time_factor'],
                                              max_lag=MAX_LAG)
@@ -205,6 +210,7 @@ class BicycleSimNode(Node):
         self._out = Outputs(self, specs)
         self._commands = CommandInputs(self, self._loop, specs, settings)
         self._lockstep = self._commands.lockstep
+        self._publication = Publication(self._out, self._messages, self._loop, self._lockstep)
         self.create_service(Trigger, 'reset', self._on_reset)
         self.create_service(SetBool, 'pause', self._on_pause)
         self._control = SimulationControl(self, self._loop, self._messages.robot,
@@ -237,7 +243,7 @@ class BicycleSimNode(Node):
 
     def _connect_loop(self):
         loop = self._loop
-        loop.on_publish = self._publish
+        loop.on_publish = self._publication.publish_state
         loop.on_command = self._record_command
         loop.on_fall = self._on_fall
         loop.on_reset = self._publish_fallen
@@ -328,35 +334,12 @@ class BicycleSimNode(Node):
     # --------------------------------------------------------------------------------------
     # publishing
 
-    def _publish(self):
-        """Publish (and record) the current state on every state topic and /clock.
-
-        The state messages are built only when one of them is wanted (recorded, served live or
-        subscribed).  Recorded under the loop's lock, as events and commands are: the file has
-        them in the order they happened (a reset at a frozen clock is after the states before
-        it).
-        """
-        out = self._out
-        with self._loop.lock:
-            clock_ns = self._loop.clock_ns
-            if self._lockstep is not None:
-                self._lockstep.expect(clock_ns)
-            messages, (wanted, subscribed) = [], out.wanted(topics.STATE_TOPICS)
-            if wanted:   # else nobody would receive them
-                messages = list(self._messages.update(
-                    Snapshot(self._loop.sim, clock_ns), wanted).items())
-            if '/clock' in out:
-                messages.append(('/clock', self._messages.clock_at(clock_ns)
-                                 if not messages else self._messages.clock))
-            messages = [(t, out.prepare(t, m, clock_ns)) for t, m in messages]
-        for topic, payload in messages:
-            out.deliver(topic, payload, clock_ns, subscribed.get(topic))   # /clock: asked there
-        out.broadcast_time(clock_ns)
-
     def _send_event(self, kind, info):
         """Publish (and record) a loop event as JSON on ``events`` (under the loop's lock)."""
-        if 'time_reset_from_ns' in info and self._out.recorder is not None:
-            self._out.recorder.restart_time(info['time_reset_from_ns'])
+        if 'time_reset_from_ns' in info:   # the clock went back to 0: a new epoch of stamps
+            self._publication.time_reset()
+            if self._out.recorder is not None:
+                self._out.recorder.restart_time(info['time_reset_from_ns'])
         self._out.send(topics.EVENTS_TOPIC, String(data=json.dumps({'event': kind, **info})),
                        info['clock_ns'])
 
@@ -372,6 +355,11 @@ class BicycleSimNode(Node):
         return self._driver.statistics(self._wall_start)
 
     def _publish_diagnostics(self):
+        """The 1 Hz heartbeat (also while nothing moves), stamped with the latest simulation
+        time published; its status is named after the node's fully qualified name, so that the
+        bicycles of several namespaces stay apart in a diagnostic aggregator."""
+        if self._lockstep is not None and not self._loop.running:
+            self._lockstep.refresh()   # lockstep_publishers: who answers once it resumes
         values = self.statistics()
         now, cpu = time.monotonic(), time.process_time()
         last_wall, last_cpu, last_clock = self._diag_last
@@ -381,10 +369,12 @@ class BicycleSimNode(Node):
         wall = max(now - last_wall, 1e-9)
         values['real_time_factor'] = f'{s_from_ns(clock_ns - last_clock) / wall:.4f}'
         values['cpu_percent'] = f'{100.0 * (cpu - last_cpu) / wall:.1f}'
-        msg = diagnostic_array(f'{self.get_name()}: simulation loop',
-                               self.get_fully_qualified_name(), values, clock_ns,
+        values['joint_command_stamp_ns'] = self._commands.last_stamp_ns   # None: none yet
+        name = self.get_fully_qualified_name()
+        stamp_ns = self._publication.stamp_ns()
+        msg = diagnostic_array(f'{name}: simulation loop', name, values, stamp_ns,
                                self.recording_error)
-        self._out.send('/diagnostics', msg, clock_ns)
+        self._out.send('/diagnostics', msg, stamp_ns)
 
     # --------------------------------------------------------------------------------------
     # callbacks (executor thread)
@@ -402,10 +392,17 @@ class BicycleSimNode(Node):
         return response
 
     def _on_pause(self, request, response):
-        self._loop.pause(request.data)
-        response.success = True
-        response.message = (f'{"paused" if request.data else "running"} at clock '
-                            f'{s_from_ns(self._loop.clock_ns):.6f} s')
+        loop = self._loop
+        with loop.lock:
+            why = loop.stop_reason   # stopped until a reset: it cannot run
+            response.success = request.data or why is None
+            if response.success:
+                loop.pause(request.data)
+        response.message = (
+            f'{"paused" if request.data else "running"} at clock '
+            f'{s_from_ns(loop.clock_ns):.6f} s' + (f'; {why}' if why else '')
+            if response.success else f'cannot resume: {why}; reset it first (reset, '
+            'reset_simulation or set_entity_state)')
         self.get_logger().info(response.message)
         return response
 
@@ -425,6 +422,12 @@ class BicycleSimNode(Node):
             self._driver.set_real_time_factor(changes['real_time_factor'])
         if 'lockstep_timeout' in changes and self._lockstep is not None:
             self._lockstep.timeout = float(changes['lockstep_timeout'])
+        if {'steer_limit', 'max_steer_torque'} & set(changes):   # the steer joint's limits
+            settings = self._loop.settings
+            text = self._publication.steer_limits(settings['steer_limit'],
+                                                  settings['max_steer_torque'])
+            if self._out.view is not None:
+                self._out.view.set_parameters({'robot_description': text})
 
 
 def main(args=None):

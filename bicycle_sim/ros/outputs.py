@@ -8,12 +8,14 @@ records (under the simulation loop's lock, so the file has the messages in the o
 happened), :meth:`Outputs.deliver` publishes (outside it): a topic that has no matched
 subscription at that moment is not published (it would reach nobody; asking costs less than
 publishing), only recorded and served live, unless it is latched (a late subscriber gets the
-last one).
+last one); of the state topics, ``state`` is latched too, but published every period only when
+subscribed (:class:`bicycle_sim.ros.publication.Publication` publishes the state the
+simulation stands at whatever the subscriptions).
 """
 
 from rclpy.serialization import serialize_message
 
-from bicycle_sim.errors import RecordingError
+from bicycle_sim.errors import MissingDependencyError, RecordingError
 from bicycle_sim.interface import topics
 from bicycle_sim.recording.definitions import message_definition
 from bicycle_sim.ros.messages import message_class, qos_profile
@@ -33,8 +35,10 @@ class Outputs:
         self.names = {spec.name: node.resolve_topic_name(spec.name) for spec in specs}
         self.recorder = None
         self.view = None
-        #: Published whether or not anyone subscribes: the latched topics.
-        self._always = {spec.name for spec in self.specs if spec.latched}
+        #: Published whether or not anyone subscribes: the latched topics published once (not
+        #: the state topics: see the module docstring).
+        self._always = {spec.name for spec in self.specs
+                        if spec.latched and spec.name not in topics.STATE_TOPICS}
 
     def __contains__(self, topic):
         return topic in self.publishers
@@ -55,7 +59,10 @@ class Outputs:
     def start_view(self, port, address, on_command, parameters, on_warning):
         """Serve every published topic (and take the command topics) on a Foxglove WebSocket
         server at address:port; return its port.  StartupError when it cannot listen."""
-        from bicycle_sim.ros.foxglove import FoxgloveView
+        try:
+            from bicycle_sim.ros.foxglove import FoxgloveView
+        except MissingDependencyError as exc:
+            raise StartupError(f'foxglove_port {port}: {exc}') from None
         channels = [(self.names[spec.name], spec.type, message_definition(spec.type))
                     for spec in self.specs]
         commands = {self.names[name]: name for name in topics.COMMAND_TOPICS}

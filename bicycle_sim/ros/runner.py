@@ -4,6 +4,7 @@ import signal
 import threading
 
 import rclpy
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.signals import SignalHandlerOptions
 
@@ -79,12 +80,14 @@ def spin(node, stop, poll=POLL):
 
     Not ``rclpy.spin_until_future_complete``: in Jazzy (rclpy 7.1) it adds a done callback
     to the future at every callback it executes (ros2/rclpy#1371), so a node taking commands
-    at 200 Hz grew by about 0.17 MB/s.  A timer of ``poll`` seconds wakes the wait, so that
-    Python runs the signal handlers (the main thread is otherwise blocked in rcl_wait).
+    at 200 Hz grew by about 0.17 MB/s.  A timer of ``poll`` seconds (of the steady clock: on
+    ``use_sim_time`` the node's clock stands while the simulation is paused or gone) wakes the
+    wait, so that Python runs the signal handlers (the main thread is otherwise blocked in
+    rcl_wait).
     """
     executor = SingleThreadedExecutor(context=node.context)
     executor.add_node(node)
-    wake = node.create_timer(poll, lambda: None)
+    wake = node.create_timer(poll, lambda: None, clock=Clock(clock_type=ClockType.STEADY_TIME))
     # The stepping thread finishing (the end of ``duration``) wakes the wait at once.
     finished = node.create_guard_condition(lambda: None)
     node.finished.add_done_callback(lambda future: finished.trigger())

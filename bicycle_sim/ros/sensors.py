@@ -1,10 +1,14 @@
 """The simulated sensors' ROS messages and their wiring to a run (the ``sensors`` setting).
 
-``imu`` (sensor_msgs/Imu, REP-145) in ``imu_link`` (with ``frame_prefix``): angular velocity
-[rad/s] and linear acceleration (specific force, +g up at rest) [m/s^2] in the sensor frame;
-no orientation (``orientation_covariance[0] = -1``, as REP-145 says for an IMU without one);
-the covariances diagonal, each the variance of one reading's error about its bias (white
-noise density^2 imu_rate_hz plus resolution^2 / 12; the bias is not in them).
+``imu/data_raw`` (sensor_msgs/Imu, REP-145's name for an IMU without orientation) in
+``imu_link`` (with ``frame_prefix``): angular velocity [rad/s] and linear acceleration
+(specific force, +g up at rest) [m/s^2] in the sensor frame; no orientation
+(``orientation_covariance[0] = -1``, as REP-145 says for an IMU without one); the covariances
+diagonal, each the variance of one reading's error about its bias (white noise density^2
+imu_rate_hz plus resolution^2 / 12; the bias is not in them), or
+:data:`~bicycle_sim.interface.topics.EXACT_VARIANCE` for an ideal sensor (an all-zero
+covariance would say "unknown").  Both are published reliable (REP-2003: a driver offers the
+system default; its consumers subscribe with the sensor-data profile, best effort).
 ``sensors/joint_states`` (sensor_msgs/JointState): rear_wheel_joint, steer_joint,
 front_wheel_joint positions from the encoder counts and, with ``encoder_velocity``, the
 estimated velocities; no efforts.  Both are stamped when the reading was taken and published
@@ -16,7 +20,7 @@ from sensor_msgs.msg import Imu, JointState
 
 from bicycle_sim.interface import conventions as rc
 from bicycle_sim.interface.robot import IMU_LINK
-from bicycle_sim.interface.topics import ENCODER_TOPIC, IMU_TOPIC
+from bicycle_sim.interface.topics import ENCODER_TOPIC, EXACT_VARIANCE, IMU_TOPIC
 from bicycle_sim.loop.clock import stamp_from_ns
 from bicycle_sim.ros.cdr import CdrTemplate
 from bicycle_sim.ros.runner import StartupError
@@ -44,8 +48,9 @@ class SensorMessages:
         self.imu_msg.header.frame_id = frame_prefix + IMU_LINK
         self.imu_msg.orientation_covariance[0] = -1.0
         for i in range(3):
-            self.imu_msg.angular_velocity_covariance[4 * i] = variances['gyro']
-            self.imu_msg.linear_acceleration_covariance[4 * i] = variances['accel']
+            self.imu_msg.angular_velocity_covariance[4 * i] = variances['gyro'] or EXACT_VARIANCE
+            self.imu_msg.linear_acceleration_covariance[4 * i] = (variances['accel']
+                                                                  or EXACT_VARIANCE)
         self.velocity = suite.encoders.estimate_velocity
         self.joint_msg = JointState(name=list(rc.JOINT_NAMES), position=[0.0] * 3,
                                     velocity=[0.0] * 3 if self.velocity else [])

@@ -20,7 +20,8 @@ _KINDS = {bool: ParameterType.PARAMETER_BOOL, int: ParameterType.PARAMETER_INTEG
 def parameter_descriptor(spec):
     """Return the ParameterDescriptor of a :class:`SettingSpec`."""
     descriptor = ParameterDescriptor(name=spec.name, type=_KINDS[type(spec.default)],
-                                     description=spec.description, read_only=spec.read_only)
+                                     description=spec.description, read_only=spec.read_only,
+                                     additional_constraints=spec.constraints)
     if spec.range is not None:
         if isinstance(spec.default, int):
             descriptor.integer_range = [IntegerRange(

@@ -11,13 +11,20 @@ wheel centre, README "Seeing the bicycle").  All refusals answer with a one-line
     Ends a grant of steps in progress (its caller is told).  Paused or playing is kept.
 ``get_simulation_state`` / ``set_simulation_state``  PLAYING, PAUSED, STOPPED (paused and
     reset with the clock at 0, reported until played, paused or stepped), QUITTING (answers
-    OK, pauses, the node exits with status 0 after QUIT_DELAY).  The state already held:
-    ALREADY_IN_TARGET_STATE; NO_WORLD, LOADING_WORLD: FEATURE_UNSUPPORTED.
+    OK, pauses, the node exits with status 0 after QUIT_DELAY).  A bicycle stopped by a fall
+    (``on_fall: stop``) or a failed integration is PAUSED (the clock stands, the state is
+    kept: the standard's meaning; STOPPED would be reset), with the reason in
+    ``result.error_message``; it plays again after a reset unless it was paused.  PLAYING is
+    then refused (STATE_TRANSITION_ERROR: reset it first); PAUSED pauses it for good (a reset
+    keeps it paused).  The state already held: ALREADY_IN_TARGET_STATE; NO_WORLD,
+    LOADING_WORLD: FEATURE_UNSUPPORTED.
 ``step_simulation``, action ``simulate_steps``  exactly ``steps`` steps while paused (the
     clock advances by steps / rate_hz), answered when they are done; feedback every
     FEEDBACK_PERIOD of wall time, cancellable (the goal ends canceled after the steps taken).
-    Refused (OPERATION_FAILED, as the standard says) when playing, fallen, while another
-    grant runs, or for 0 steps; interrupted (a fall, a reset, a resume) also OPERATION_FAILED.
+    Refused with RESULT_OPERATION_FAILED when playing (StepSimulation.srv says so) or for 0
+    steps, with RESULT_INCORRECT_STATE (the simulator in a state the call cannot be made in)
+    when fallen or diverged, while another grant runs or while quitting; interrupted (a fall,
+    a reset, a resume): OPERATION_FAILED.
 ``get_entities``  ``bicycle`` (CATEGORY_ROBOT) if it matches the name filter (a whole-name
     regular expression, as Gazebo) and the categories; tags or bounds: FEATURE_UNSUPPORTED.
 ``get_entity_state``  in the fixed frame at the simulation clock: base_link's pose (= the
@@ -25,10 +32,11 @@ wheel centre, README "Seeing the bicycle").  All refusals answer with a one-line
     base rotation) and its acceleration (of the rear wheel centre; of the rear frame), exact:
     the complex-step derivative of the twist along q' = u, u' = the accelerations with the
     torque commands in effect.
-``set_entity_state``  position, yaw and roll from the pose, the forward speed and roll rate
-    from the twist; steer, steer rate and the wheel angles stay; the pitch, the axle height
-    and the other rates follow from the constraints and must be given as they follow (within
-    entity_state.TOLERANCE), else OPERATION_FAILED naming them.  The acceleration is ignored.
+``set_entity_state``  x, y, yaw and roll from the pose, the forward speed and roll rate
+    from the twist; steer, steer rate and the wheel angles stay; the pitch and the axle height
+    are solved (the given ones within entity_state's PITCH_ and HEIGHT_TOLERANCE), the other
+    rates must be given as they follow (TOLERANCE), else OPERATION_FAILED naming them; the
+    acceleration is ignored.
     It counts as a reset (commands cleared, no longer fallen), keeps the clock, takes effect
     between two steps (also while playing or during a grant, which goes on from it) and puts
     the yaw on the turn nearest the current one.
@@ -81,6 +89,7 @@ STATE_NAMES = {SimulationState.STATE_STOPPED: 'STATE_STOPPED',
                SimulationState.STATE_PAUSED: 'STATE_PAUSED',
                SimulationState.STATE_QUITTING: 'STATE_QUITTING'}
 _OK, _FAILED = Result.RESULT_OK, Result.RESULT_OPERATION_FAILED
+_INCORRECT_STATE = Result.RESULT_INCORRECT_STATE
 
 
 def _result(code=_OK, message=''):
@@ -136,17 +145,21 @@ class SimulationControl:
         """Grant ``steps``: return (the _Grant, None) or (None, the refusal Result)."""
         loop = self._loop
         with loop.lock:
-            why = 'the simulator is quitting' if self._quitting else None
-            if why is None:   # the loop refuses steps unless paused, upright and idle
+            code, why = _INCORRECT_STATE, (
+                'the simulator is quitting' if self._quitting
+                else f'{loop.stop_reason}: reset it first' if loop.stopped
+                else f'{loop.granted} steps of an earlier request are still to be taken: '
+                     'wait for them or cancel them' if loop.granting else None)
+            if why is None:   # the loop refuses steps unless paused (and 0 steps)
                 grant = _Grant(steps, owner)
                 try:
                     loop.grant(steps)
                 except ValueError as exc:
-                    why = str(exc)
+                    code, why = _FAILED, str(exc)
                 else:
                     self._grant, self._stopped = grant, False
                     return grant, None
-        return None, _result(_FAILED, f'{steps} steps refused: {why}')
+        return None, _result(code, f'{steps} steps refused: {why}')
 
     def steps_done(self, taken, cancelled):
         """``loop.on_steps_done`` (the stepping thread): complete the grant's future."""
@@ -268,13 +281,19 @@ class SimulationControl:
     def _state(self):
         if self._quitting:
             return SimulationState.STATE_QUITTING
+        if self._loop.stopped:   # the clock stands at the fall until a reset
+            return SimulationState.STATE_PAUSED
         if not self._loop.paused:
             self._stopped = False
             return SimulationState.STATE_PLAYING
         return SimulationState.STATE_STOPPED if self._stopped else SimulationState.STATE_PAUSED
 
     def _on_get_state(self, request, response):
-        response.state.state, response.result = self._state(), _result()
+        with self._loop.lock:
+            state, why = self._state(), self._loop.stop_reason
+        response.state.state = state
+        response.result = _result(message='' if why is None or self._quitting else (
+            f'{why}; it stays paused until a reset (reset, reset_simulation, set_entity_state)'))
         return response
 
     def _on_set_state(self, request, response):
@@ -284,6 +303,9 @@ class SimulationControl:
             response.result = _result(Result.RESULT_FEATURE_UNSUPPORTED, (
                 f'state {target} cannot be set: give STATE_STOPPED (0), STATE_PLAYING (1), '
                 'STATE_PAUSED (2) or STATE_QUITTING (3); the world is always loaded'))
+        elif self._loop.stopped and not self._quitting and target in (
+                SimulationState.STATE_PLAYING, SimulationState.STATE_PAUSED):
+            response.result = self._stopped_transition(target)
         elif target == current:
             response.result = _result(codes.ALREADY_IN_TARGET_STATE,
                                       f'already in {STATE_NAMES[target]}')
@@ -296,6 +318,19 @@ class SimulationControl:
                     f'{STATE_NAMES[current]} -> {STATE_NAMES[target]} at clock '
                     f'{loop.clock_ns * 1e-9:.6f} s')
         return response
+
+    def _stopped_transition(self, target):
+        """PLAYING or PAUSED asked of a bicycle stopped by a fall or a failed integration."""
+        loop = self._loop
+        if target == SimulationState.STATE_PLAYING:
+            return _result(SetSimulationState.Response.STATE_TRANSITION_ERROR,
+                           f'cannot play: {loop.stop_reason}; reset it first (reset, '
+                           'reset_simulation or set_entity_state)')
+        if loop.paused:
+            return _result(SetSimulationState.Response.ALREADY_IN_TARGET_STATE,
+                           f'already in STATE_PAUSED ({loop.stop_reason})')
+        loop.pause(True)   # paused for good: a reset now keeps it paused
+        return _result()
 
     def _transition(self, target):
         loop = self._loop

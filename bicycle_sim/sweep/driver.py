@@ -18,6 +18,7 @@ from pathlib import Path
 import sys
 import time
 
+from bicycle_sim.errors import missing_dependency
 from bicycle_sim.sweep import output as _output
 from bicycle_sim.sweep.run import simulate_run
 from bicycle_sim.sweep.spec import expand
@@ -60,11 +61,19 @@ class Progress:
         self.stream.flush()
 
 
-def check_output(output, resume, force):
-    """Check, before any work, that the sweep may write ``output``; ValueError if not."""
+#: How the ``resume`` and ``force`` choices are named in messages: on the command line and
+#: in Python (:func:`run_sweep`'s keyword arguments).
+CLI_NAMES = ('--resume', '--force')
+PYTHON_NAMES = ('resume=True', 'force=True')
+
+
+def check_output(output, resume, force, names=CLI_NAMES):
+    """Check, before any work, that the sweep may write ``output``; ValueError if not, naming
+    the choices as ``names`` (:data:`CLI_NAMES` or :data:`PYTHON_NAMES`)."""
     path = Path(output)
+    resume_name, force_name = names
     if resume and force:
-        raise ValueError('give --resume or --force, not both')
+        raise ValueError(f'give {resume_name} or {force_name}, not both')
     if path.is_dir():
         raise ValueError(f'{output} is a directory')
     if not path.parent.is_dir():
@@ -72,17 +81,20 @@ def check_output(output, resume, force):
     if resume or force:
         return
     if path.exists():
-        raise ValueError(f'{output} exists; use --resume to run only its missing runs or '
-                         '--force to start again')
+        raise ValueError(f'{output} exists; use {resume_name} to run only its missing runs '
+                         f'or {force_name} to start again')
     if _output.parts_directory(output).exists():
         raise ValueError(f'an interrupted sweep left its rows in '
-                         f'{_output.parts_directory(output)}; use --resume to continue it or '
-                         '--force to start again')
+                         f'{_output.parts_directory(output)}; use {resume_name} to continue it '
+                         f'or {force_name} to start again')
 
 
 def _client(scheduler, workers):
     """(client, cluster or None): a client of ``scheduler`` or of a new LocalCluster."""
-    from distributed import Client, LocalCluster
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError as exc:
+        raise missing_dependency('a sweep on Dask', 'sweep', exc) from None
     if scheduler:
         try:
             return Client(scheduler, timeout='20s'), None
@@ -110,8 +122,8 @@ def _in_process(runs, sink):
 
 
 def _on_dask(runs, sink, scheduler, workers, digest):
-    from distributed import as_completed
     client, cluster = _client(scheduler, workers)
+    from distributed import as_completed
     try:
         futures = {client.submit(simulate_run, run, key=f'bicycle_sim-{digest[:12]}-'
                                  f'{run["run_id"]}', retries=0): run for run in runs}
@@ -140,7 +152,7 @@ def run_sweep(spec, output, scheduler=None, workers=None, resume=False, force=Fa
     written, another spec's results, a run that fails (the finished rows stay in the parts for
     ``resume``).
     """
-    check_output(output, resume, force)
+    check_output(output, resume, force, PYTHON_NAMES)
     if workers is not None and (isinstance(workers, bool) or int(workers) != workers
                                 or workers < 0):
         raise ValueError(f'workers must be an integer >= 0, got {workers!r}')

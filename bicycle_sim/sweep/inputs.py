@@ -22,6 +22,7 @@ import difflib
 import math
 
 from bicycle_sim.control.design import DEFAULT_WEIGHTS
+from bicycle_sim.dynamics.aliases import alias_hint
 from bicycle_sim.dynamics.tables import NAMES
 
 #: Initial conditions: name -> (default, meaning).  REP-103 signs (the command topics' and the
@@ -81,8 +82,9 @@ def unknown_name_problem(where, name, known, form=None):
         if form and other != form and name in names_of_other:
             return (f'{where}: {name!r} is a {other} parameter, but the bicycle file is in '
                     f'{form} form: vary its {form} names ({", ".join(NAMES[form])})')
+    alias = alias_hint(name, form or 'benchmark')
     close = difflib.get_close_matches(str(name), known, n=1)
-    hint = f' (did you mean {close[0]!r}?)' if close else ''
+    hint = f' ({alias})' if alias else f' (did you mean {close[0]!r}?)' if close else ''
     return (f'{where}: unknown input {str(name)[:60]!r}{hint}; allowed: the bicycle '
             f'parameters, {", ".join(INITIAL)}, controller, {", ".join(CONTROLLER)}, '
             'pulseK_start/duration/magnitude for the K-th disturbance')

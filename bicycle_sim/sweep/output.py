@@ -21,10 +21,14 @@ from pathlib import Path
 import platform
 import shutil
 
-import pyarrow as pa
-import pyarrow.parquet as pq
-
+from bicycle_sim.errors import missing_dependency
 from bicycle_sim.sweep.run import OUTPUTS
+
+try:
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+except ImportError as exc:   # one line naming the group, never a traceback
+    raise missing_dependency('a sweep (its Parquet output)', 'sweep', exc) from None
 
 #: Metadata keys of the results file.
 SPEC_KEY, DIGEST_KEY = b'bicycle_sim.spec', b'bicycle_sim.spec_sha256'

@@ -17,8 +17,10 @@ The metrics (:data:`OUTPUTS`):
 ``fell``, ``fall_time_s``, ``fall_reason``
     Whether the run ended early, when [s] (NaN if not), and why: ``roll`` (|roll| beyond
     fall_angle), ``steer`` (|steer| beyond steer_limit: the rolling constraints are singular at
-    pi/2) or ``diverged`` (the integration failed, :class:`bicycle_sim.IntegrationError`);
-    None if it did not fall.
+    pi/2), ``singularity`` (the simulator's accuracy check stopped the run near the steer
+    singularity before |steer| reached steer_limit, as it does when the bicycle is rolled far:
+    a fall) or ``diverged`` (the integration failed otherwise, a numerical failure,
+    :class:`bicycle_sim.IntegrationError`); None if it did not fall.
 ``max_abs_roll_rad``, ``max_abs_steer_rad``
     Over the states at the start, at every sample instant, at every pulse edge and at the end
     (the first step past the limit after a fall).
@@ -45,6 +47,7 @@ import math
 
 from bicycle_sim.control.design import BrysonWeights
 from bicycle_sim.control.law import BalanceController, controller_for, forward_speed
+from bicycle_sim.dynamics.backend import stop_reason
 from bicycle_sim.dynamics.names import (
     PITCH, REAR_WHEEL, ROLL, ROLL_RATE, STEER, STEER_RATE, X_RATE, Y_RATE, YAW)
 from bicycle_sim.dynamics.parameters import load_parameters
@@ -166,8 +169,8 @@ def integrate(run):
         t4, t6, t7 = _torques(steps, pulses, command)
         try:
             sim.step(m, roll_torque=t4, rear_wheel_torque=t6, steer_torque=t7)
-        except IntegrationError:
-            fall = ('diverged', sim.time)
+        except IntegrationError as exc:   # the steer singularity (a fall) or a failure
+            fall = (stop_reason(exc), sim.time)
             break
         q = sim.q
         extremes = [max(extremes[0], abs(q[ROLL])), max(extremes[1], abs(q[STEER]))]

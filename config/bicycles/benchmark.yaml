@@ -1,6 +1,8 @@
 # The benchmark bicycle of Meijaard, Papadopoulos, Ruina and Schwab (2007), "Linearized dynamics
 # equations for the balance and steer of a bicycle: a benchmark and review", Proc. R. Soc. A
 # 463:1955-1982, Table 1 (a bicycle with a rigid rider, body B, on its rear frame).
+# bicycle: Benchmark (Meijaard et al. 2007; equal to the BicycleParameters data set's Benchmark)
+# rider: rigid (the rigid rider of Meijaard et al. 2007, part of the rear body B)
 #
 # File format (read by bicycle_sim.dynamics.parameters.load_parameters):
 #   parameterisation: 'benchmark' (Meijaard 2007 Table 1 names) or 'moore' (Moore 2012 names);

@@ -2,6 +2,8 @@
 # (2012), "Human Control of a Bicycle", PhD dissertation, UC Davis: the values of the PyDy
 # Carvallo-Whipple example (converted as dtk.bicycle.benchmark_to_moore does, front frame mass
 # centre measured from the front wheel centre). Same bicycle as benchmark.yaml.
+# bicycle: Benchmark (Meijaard et al. 2007, in Moore's parameterisation)
+# rider: rigid (the rigid rider of Meijaard et al. 2007, part of the rear frame C)
 #
 # File format (read by bicycle_sim.dynamics.parameters.load_parameters):
 #   parameterisation: 'benchmark' (Meijaard 2007 Table 1 names) or 'moore' (Moore 2012 names);
