@@ -13,8 +13,10 @@ STAMP := $(VENV)/.bicycle_sim-installed
 GROUP_STAMP = $(VENV)/.bicycle_sim-group-$(1)
 JS_STAMP := test/js/node_modules/.installed
 # The ROS 2 Jazzy command line for the tests (test_ros2_cli.py, test_launch.py): a sourced ROS
-# installation's ros2, else the copy that $(ROS2_TOOLS)/install.sh installs into the venv.
-ROS2_TOOLS ?= ../shared/ros2-tools
+# installation's ros2, else the copy that $(ROS2_TOOLS)/install.sh installs into the venv:
+# ../shared/ros2-tools beside the clone, or ../../shared/ros2-tools for a clone at <dir>/x.
+ROS2_TOOLS ?= $(firstword $(wildcard ../shared/ros2-tools ../../shared/ros2-tools) \
+	../shared/ros2-tools)
 ROS2_STAMP := $(VENV)/.bicycle_sim-ros2-tools
 DURATION ?= 10
 SPEED ?= 4.6

@@ -362,7 +362,16 @@ def test_vendored_definitions_are_the_upstream_texts():
         assert actual == digest, f'{rel} differs from the upstream text'
 
 
+#: Built by make test only where the ros2 command-line tests run (launch_ros imports it).
+TEST_ONLY = ('composition_interfaces',)
+
+
 def test_installed_definitions_are_the_vendored_ones():
+    installed_packages = {rel.split('/')[0] for rel in UPSTREAM
+                          if rel.split('/')[0] not in TEST_ONLY or (SHARE / rel).parent.is_dir()}
+    assert installed_packages >= {'tf2_msgs', 'simulation_interfaces'}
     for rel in UPSTREAM:
+        if rel.split('/')[0] not in installed_packages:
+            continue
         installed = SHARE / rel
         assert installed.read_bytes() == (INTERFACES / rel).read_bytes(), rel
