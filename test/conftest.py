@@ -33,6 +33,7 @@ except ImportError:  # not POSIX: no lock, the pid alone picks the domain
 #: Cyclone: 0..101 and 215..232); 0, the default every other ROS process uses, is left out.
 DOMAIN_IDS = tuple(range(1, 102)) + tuple(range(215, 233))
 _DOMAIN_LOCKS = []     # the open lock file of the claimed domain, held until the run ends
+_EXIT_STATUS = []      # pytest's exit status, once the session has finished
 
 
 @functools.cache
@@ -63,10 +64,26 @@ def ros_domain_id():
     return order[0]
 
 
+def pytest_sessionfinish(session, exitstatus):
+    """Keep pytest's exit status for :func:`pytest_unconfigure`."""
+    _EXIT_STATUS.append(int(exitstatus))
+
+
+@pytest.hookimpl(trylast=True)
 def pytest_unconfigure(config):
-    """The claimed domain is released with the test process: close its lock file."""
+    """The claimed domain is released with the test process: close its lock file.  Then the
+    process ends with pytest's exit status at once, without the interpreter's teardown: native
+    threads of the libraries the tests load in this process (Fast DDS participants of rclpy
+    contexts, Dask and Arrow pools) may call std::terminate while the interpreter is torn down
+    (seen once in CI after a failed DDS test: "terminate called without an active exception",
+    status 134, every result already reported).  Everything a test writes is on disk by now
+    (the JUnit XML of colcon test is written at session finish)."""
     while _DOMAIN_LOCKS:
         _DOMAIN_LOCKS.pop().close()
+    if _EXIT_STATUS and 'rclpy' in sys.modules:
+        sys.stdout.flush()
+        sys.stderr.flush()
+        os._exit(_EXIT_STATUS[-1])
 
 
 def ros_environment(**extra):
