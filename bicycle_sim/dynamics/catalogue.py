@@ -87,8 +87,8 @@ def state_matrix_function(sim):
 def self_stable(matrix, grid):
     """{'weave_speed', 'capsize_speed' (None if not found), 'stable_intervals' ([from, to]
     where every real part is negative, cut at the grid's ends)} of A(v) = ``matrix(v)``."""
-    from scipy.optimize import brentq
     from bicycle_sim.dynamics.linearisation import critical_speeds, sorted_eigenvalues
+    from bicycle_sim.dynamics.stability import stable_intervals
     memo = {}
 
     def eig(v):
@@ -101,18 +101,7 @@ def self_stable(matrix, grid):
         return float(np.max(eig(v).real))
 
     result = critical_speeds(eig, grid, xtol=XTOL)
-    stable = [margin(v) < 0.0 for v in grid]
-    intervals, start = [], float(grid[0]) if stable[0] else None
-    for i in range(len(grid) - 1):
-        if stable[i] != stable[i + 1]:
-            edge = brentq(margin, grid[i], grid[i + 1], xtol=XTOL, rtol=1e-15)
-            if stable[i + 1]:
-                start = edge
-            else:
-                intervals.append([start, edge])
-    if start is not None and stable[-1]:
-        intervals.append([start, float(grid[-1])])
-    result['stable_intervals'] = intervals
+    result['stable_intervals'] = stable_intervals(margin, grid)
     return result
 
 

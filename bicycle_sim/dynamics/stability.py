@@ -139,7 +139,6 @@ def critical(form, speeds):
     eigenvalues are those of the forward speed negated (the linear equations are unchanged
     by v -> -v with t -> -t), so a bicycle self-stable forwards is unstable backwards.
     """
-    from scipy.optimize import brentq
     grid = [float(v) for v in speeds]
     # The grid's eigenvalues in one batched call (np.sort orders complex numbers by real,
     # then imaginary part, as sorted_eigenvalues does).
@@ -158,8 +157,17 @@ def critical(form, speeds):
     forward = [v for v in grid if v >= 0.0]   # weave and capsize are forward speeds
     result = (linear.critical_speeds(eig, forward, xtol=XTOL) if len(forward) > 1
               else {'weave_speed': None, 'capsize_speed': None})
+    result['stable_intervals'] = stable_intervals(margin, grid)
+    return result
+
+
+def stable_intervals(margin, grid):
+    """The [from, to] speeds [m/s] of ``grid`` (increasing) where ``margin(v)``, the largest
+    real part of the eigenvalues, is negative: edges found by root finding between grid
+    points, cut at the grid's ends."""
+    from scipy.optimize import brentq
     stable = [margin(v) < 0.0 for v in grid]
-    intervals, start = [], grid[0] if stable[0] else None
+    intervals, start = [], float(grid[0]) if stable[0] else None
     for i in range(len(grid) - 1):
         if stable[i] != stable[i + 1]:
             edge = brentq(margin, grid[i], grid[i + 1], xtol=XTOL, rtol=1e-15)
@@ -168,9 +176,8 @@ def critical(form, speeds):
             else:
                 intervals.append([start, edge])
     if start is not None and stable[-1]:
-        intervals.append([start, grid[-1]])
-    result['stable_intervals'] = intervals
-    return result
+        intervals.append([start, float(grid[-1])])
+    return intervals
 
 
 class SelfStability(NamedTuple):
